@@ -1,0 +1,109 @@
+# dropsheet -- build, run, test, benchmark.  See README.md.
+#
+#   make            build bin/dropsheet
+#   make run        install missing packages, build, run the default scene
+#   make test       install missing packages, build, run the test suite
+#   make asan       the test suite under AddressSanitizer + UBSan
+#   make bench      hyperfine benchmarks -> results/bench/
+#   make validate   long validations (convergence studies)
+#   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
+#   make clean
+
+CC       ?= gcc
+BUILD    ?= build
+OPT      ?= -O2
+WARN     := -Wall -Wextra -Werror -Wshadow -Wno-unused-parameter
+CSTD     := -std=c11 -D_POSIX_C_SOURCE=200809L
+CFLAGS   ?= $(OPT) -g
+ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) -fopenmp -Iinclude -Ikernels $(SANITIZE)
+# Vector flags go to kernel files only (BLIS habit): the drivers stay portable.
+KERNEL_CFLAGS ?= -O3 -march=native -fno-math-errno -fno-trapping-math
+LDLIBS   := -llapacke -lopenblas -lm
+LDFLAGS  ?=
+ALL_LDFLAGS = $(LDFLAGS) -fopenmp $(SANITIZE)
+
+# likwid markers, optional: make LIKWID=1
+ifeq ($(LIKWID),1)
+ALL_CFLAGS += -DLIKWID_PERFMON
+LDLIBS += -llikwid
+endif
+
+SRC_LIB   := $(filter-out src/main.c,$(wildcard src/*.c))
+KERN_SRC  := $(wildcard kernels/*.c)
+LIB_OBJ   := $(SRC_LIB:%.c=$(BUILD)/%.o) $(KERN_SRC:%.c=$(BUILD)/%.o)
+TEST_SRC  := $(wildcard tests/test_*.c)
+TEST_BIN  := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+TEST_UTIL := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(filter-out tests/test_%.c,$(wildcard tests/*.c)))
+BENCH_SRC := $(wildcard bench/*.c)
+BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+LIB       := $(BUILD)/libdropsheet.a
+HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
+
+.PHONY: all run test asan bench validate meshes figures deps deps-bench clean
+.DELETE_ON_ERROR:
+
+all: bin/dropsheet $(TEST_BIN) $(BENCH_BIN)
+
+bin/dropsheet: $(BUILD)/src/main.o $(LIB)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(BUILD)/src/%.o: src/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/kernels/%.o: kernels/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(KERNEL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/tests/%.o: tests/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/tests/%: tests/%.c $(TEST_UTIL) $(LIB) $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(TEST_UTIL) $(LIB) $(LDLIBS)
+
+$(BUILD)/bench/%: bench/%.c $(LIB) $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+deps:
+	@sh scripts/install-deps.sh build
+
+deps-bench:
+	@sh scripts/install-deps.sh bench
+
+# The default scene of DEVELOPERS.md: clamped sheet, theta_eq = 90, d = 0.02, coarse.
+RUN_ARGS ?= --protocol clamped --theta-eq 90 --thickness 0.02 --mesh coarse --out results/run
+run: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	./bin/dropsheet run $(RUN_ARGS)
+
+test: deps
+	@$(MAKE) --no-print-directory all
+	@sh tests/run_tests.sh $(BUILD)
+
+asan: deps
+	@$(MAKE) --no-print-directory BUILD=build-asan OPT=-O1 \
+	  SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" all
+	@ASAN_OPTIONS=detect_leaks=1 DS_TEST_QUICK=1 sh tests/run_tests.sh build-asan
+
+bench: deps-bench
+	@$(MAKE) --no-print-directory all
+	@sh bench/run_bench.sh $(BUILD)
+
+validate: deps
+	@$(MAKE) --no-print-directory all
+	@DS_VALIDATE=1 sh tests/run_tests.sh $(BUILD)
+
+meshes:
+	@sh scripts/install-deps.sh meshes
+	@sh meshes/generate.sh
+
+clean:
+	rm -rf build build-asan bin

@@ -1,0 +1,46 @@
+/* common.h -- error reporting shared by every module of dropsheet.
+ *
+ * Functions that can fail return an int status (DS_OK, DS_EINPUT, DS_ENUMERIC)
+ * and fill a caller-owned ds_err with one line naming what and where.  The
+ * program maps DS_EINPUT to exit status 2 and DS_ENUMERIC to exit status 3
+ * (SPEC section 7).  Inside OpenMP regions set a flag and report after the
+ * region; never return out of a parallel loop.
+ */
+#ifndef DS_COMMON_H
+#define DS_COMMON_H
+
+#include <stdarg.h>
+#include <stdio.h>
+
+enum ds_status { DS_OK = 0, DS_EINPUT = 2, DS_ENUMERIC = 3 };
+
+#define DS_ERRLEN 512
+
+typedef struct ds_err {
+    int code;             /* one of ds_status */
+    char msg[DS_ERRLEN];  /* one line, no trailing newline */
+} ds_err;
+
+/* Set err (if non-NULL) to code and a printf-formatted message; returns code. */
+int ds_fail(ds_err *err, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Fail with the location of the check appended, CLASS-style. */
+#define DS_FAIL(err, code, ...) ds_fail((err), (code), __VA_ARGS__)
+
+/* Propagate a failing call unchanged. */
+#define DS_TRY(call)                      \
+    do {                                  \
+        int ds_try_rc_ = (call);          \
+        if (ds_try_rc_ != DS_OK)          \
+            return ds_try_rc_;            \
+    } while (0)
+
+/* Allocation that reports failure as a numerical error (out of memory). */
+void *ds_calloc(size_t n, size_t size);
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#endif

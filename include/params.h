@@ -1,0 +1,65 @@
+/* params.h -- everything a run needs, from the command line (SPEC section 7)
+ * and the fixed physical parameters (SPEC section 1).  One struct, filled by
+ * params_defaults() and params_parse(), read-only afterwards. */
+#ifndef DS_PARAMS_H
+#define DS_PARAMS_H
+
+#include "common.h"
+
+enum protocol_id {
+    PROTO_CLAMPED = 1, PROTO_ISOTROPIC, PROTO_UNIAXIAL, PROTO_RIGID, PROTO_TENSION, PROTO_FREE_DROP
+};
+enum lateral_bc { LATERAL_CLAMPED = 1, LATERAL_CONTROLLED, LATERAL_FREE };
+enum command_id { CMD_RUN = 1, CMD_BENCH, CMD_HELP, CMD_VERSION };
+
+typedef struct ds_params {
+    int command;            /* CMD_* */
+    int protocol;           /* PROTO_* */
+    /* scene */
+    double theta_eq_deg;    /* Young angle, 10..170 */
+    double thickness;       /* sheet thickness d (units of R0), > 0 */
+    double strain;          /* final strain e for isotropic/uniaxial, 0 <= e < 1 */
+    int lateral;            /* LATERAL_* for uniaxial */
+    double tension;         /* constant sheet tension T for protocol tension, > 0 */
+    int mode_l;             /* free-drop spherical-harmonic degree l >= 2 */
+    double amplitude;       /* free-drop relative amplitude, |A| < 0.5 */
+    int fine;               /* 0 coarse, 1 fine mesh */
+    char drop_mesh[256];    /* empty: meshes/drop_<coarse|fine>.msh */
+    char sheet_mesh[256];   /* empty: meshes/sheet_<coarse|fine>.msh */
+    /* time integration */
+    double dt;              /* fixed step (> 0) or 0 for automatic */
+    double t_end;           /* end time; run stops earlier at equilibrium */
+    double t_relax;         /* relaxation before stretching (0.05) */
+    double strain_rate;     /* de/dt of the stretching stage */
+    /* output and execution */
+    char out_dir[256];      /* default results/run */
+    int threads;            /* 0 = OpenMP default */
+    int quiet;
+    int steps;              /* bench: number of steps */
+    /* physics (SPEC section 1), dimensionless */
+    double eta;             /* 1/396 */
+    double slip_length;     /* l_s = 1e-5 */
+    double log_zeta_ls;     /* ln(zeta/l_s) = 44 */
+    double xi_sh;           /* sheet friction per unit area 1e-3 */
+    double young;           /* E R0/gamma = 1531.39 */
+    double poisson;         /* nu = 0.49 */
+    double n_lens;          /* 1.46 */
+} ds_params;
+
+/* Defaults of SPEC section 1 and 7 for protocol clamped, coarse mesh. */
+void params_defaults(ds_params *p);
+
+/* Parse argv.  On bad input returns DS_EINPUT with one line in err naming the
+ * option and the value.  Fills the default mesh paths. */
+int params_parse(ds_params *p, int argc, char **argv, ds_err *err);
+
+/* Moduli of SPEC section 1 from thickness: kS = 1.5 E d/(1+nu),
+ * kA = 1.5 nu E d/(1-nu^2), kb = E d^3/(12(1-nu^2)). */
+double params_kS(const ds_params *p);
+double params_kA(const ds_params *p);
+double params_kb(const ds_params *p);
+
+const char *params_protocol_name(int protocol);
+const char *params_lateral_name(int lateral);
+
+#endif

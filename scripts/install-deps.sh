@@ -1,0 +1,30 @@
+#!/bin/sh
+# Install the Debian packages dropsheet needs, if any are missing.
+# Usage: scripts/install-deps.sh [build|bench|meshes|all]
+#   build   compiler, OpenMP-built OpenBLAS, LAPACKE (make, make run, make test)
+#   bench   + hyperfine, gnuplot (make bench, make figures)
+#   meshes  + gmsh (make meshes; running never needs gmsh)
+set -eu
+what=${1:-build}
+pkgs="gcc make libopenblas-openmp-dev liblapacke-dev"
+case "$what" in
+  build) ;;
+  bench) pkgs="$pkgs hyperfine gnuplot-nox" ;;
+  meshes) pkgs="$pkgs gmsh" ;;
+  all) pkgs="$pkgs hyperfine gnuplot-nox gmsh" ;;
+  *) echo "install-deps: unknown set '$what' (build|bench|meshes|all)" >&2; exit 2 ;;
+esac
+missing=""
+for p in $pkgs; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing="$missing $p"
+done
+[ -z "$missing" ] && exit 0
+if [ "$(id -u)" != 0 ]; then
+  echo "install-deps: missing Debian packages:$missing (run as root or install them)" >&2
+  exit 1
+fi
+echo "install-deps: installing$missing"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+# gmsh pulls in a GUI stack through its recommends; the mesher alone is enough.
+apt-get install -y -qq --no-install-recommends $missing
