@@ -63,6 +63,14 @@ int mesh_read_msh(const char *path, int kind, mesh *m, ds_err *err);
  * MESH_SHEET, finite coordinates. */
 int mesh_build_topology(mesh *m, ds_err *err);
 
+/* As mesh_build_topology, but the message does not name the mesh and, where
+ * one triangle is at fault, *bad_tri (if non-NULL) is its index, else -1, so
+ * a reader can point at the file line of that element.  Any topology arrays
+ * already in m are freed first (so m must start zero-initialised).  A
+ * droplet whose triangles all point inward, or a sheet whose triangles all
+ * run clockwise seen from +z, is flipped as a whole. */
+int mesh_build_topology_at(mesh *m, int *bad_tri, ds_err *err);
+
 /* Make a mesh from arrays (copied); builds topology. */
 int mesh_from_arrays(mesh *m, int kind, int nv, const double *x, int nt, const int *tri,
                      const int *tri_tag, ds_err *err);
@@ -98,5 +106,9 @@ double mesh_min_angle_deg(const mesh *m, const double *x);
 
 /* Mean edge length. */
 double mesh_mean_edge(const mesh *m, const double *x);
+
+/* Mean over vertices of the distance to the nearest neighbour (the paper's
+ * "mean nearest-neighbour distance" of its meshes). */
+double mesh_mean_nearest_neighbour(const mesh *m, const double *x);
 
 #endif

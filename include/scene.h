@@ -1,0 +1,41 @@
+/* scene.h -- measurements, summary and benchmark report of a droplet scene
+ * (SPEC sections 6 and 7), shared by the protocols. */
+#ifndef DS_SCENE_H
+#define DS_SCENE_H
+
+#include <stdio.h>
+
+#include "output.h"
+#include "step.h"
+
+typedef struct scene_summary {
+    int converged;
+    long steps;
+    double t_final, wall_s, time_per_step_s;
+    double h_l, h_u, h, theta_l_deg, theta_u_deg, theta_macro_deg, theta_micro_deg;
+    double contact_radius, aspect_ratio, dtheta_rel, focal_length;
+    double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
+    int dense_n;
+    /* free drop */
+    double decay_rate, decay_rate_theory, decay_rel_error;
+} scene_summary;
+
+/* Length-weighted mean contact angle (degrees) of a droplet on a substrate. */
+double scene_mean_contact_angle(const droplet_sim *s);
+
+/* Fill the summary from the final state and the series (free-drop decay fit). */
+void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary *out);
+
+/* summary.json into p->out_dir; failure (non-NULL) is recorded as "error". */
+int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_summary *sum,
+                        const char *failure, ds_err *err);
+
+/* The metrics a user reads after `make run`, a few lines. */
+void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp);
+
+/* `dropsheet bench` JSON (SPEC section 7), including a bare dgetrf of a
+ * random matrix of the same order timed in this process. */
+int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FILE *fp,
+                      ds_err *err);
+
+#endif

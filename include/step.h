@@ -1,0 +1,73 @@
+/* step.h -- one explicit time step of the overdamped dynamics
+ * G R_dot = -grad F with constraints (paper Eq. dynamic_enhanced), for a
+ * droplet that is free (no substrate) or sits on a rigid plane z = 0.
+ *
+ * A step: assemble X, Y (kernels/stokes_panel), capillary force, friction
+ * terms and constraints, solve the enhanced system by LU, move the vertices
+ * by dt u (explicit Euler), then project back onto the constraints (volume,
+ * base on the plane) so they hold to rounding, not to O(dt^2) per step.
+ */
+#ifndef DS_STEP_H
+#define DS_STEP_H
+
+#include "mesh.h"
+#include "droplet.h"
+#include "metrics.h"
+#include "params.h"
+#include "stokes_panel.h"
+#include "system.h"
+
+enum substrate_kind { SUBSTRATE_NONE = 0, SUBSTRATE_RIGID = 1 };
+
+typedef struct droplet_sim {
+    const ds_params *p;
+    mesh drop;            /* owned */
+    int substrate;        /* SUBSTRATE_* */
+    double cos_theta_eq;
+    double V0;            /* target volume */
+    double *x;            /* 3nv current positions */
+    double t;
+    long steps;
+    /* per-step work, allocated once */
+    double *X, *Y;        /* (3nv)^2 */
+    double *Cd, *D;       /* 9 per vertex */
+    double *F, *work, *u, *ghat, *lambda, *R, *xold, *u1;
+    contact_line_edges ce; /* cap/base triangles along the contact line */
+    double *theta_cl, *l_cl, *nu_cl; /* contact angle, length, in-plane normal per cl vertex */
+    capillary_stiffness Lcap; /* cotan Laplacian of the cap, for the semi-implicit step */
+    int implicit;         /* 1: semi-implicit capillary step (default), 0: explicit */
+    int heun;             /* 1: explicit Heun (RK2, two solves per step) instead of Euler */
+    int jump_geometric;   /* 1: c_i = 1/2 (theta_i/2pi on the contact line), the paper's
+                             choice; 0: c_i = -sum_j Y_ij, the rigid-mode identity (default) */
+    int remesh_every;     /* tangential redistribution every so many steps (0: never) */
+    constraints cons;
+    enhanced_system es;
+    stokes_quad_opts qo;
+    /* diagnostics of the last step */
+    double energy, volume, max_speed, pressure, rcond, dt_last;
+    double t_assembly, t_factor, t_other; /* accumulated seconds */
+    long long n_eval;
+} droplet_sim;
+
+/* Take ownership of *m (moved in), copy x0 as initial positions. */
+int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate, ds_err *err);
+void droplet_sim_free(droplet_sim *s);
+
+/* The automatic step (docs/model.md): explicit, DT_CAPILLARY * eta * h_min
+ * (gamma = 1); semi-implicit, DT_IMPLICIT * eta * h_min. */
+double droplet_sim_auto_dt(const droplet_sim *s);
+
+/* Solve for the velocities u at the current state (no motion).  dt > 0 with
+ * s->implicit adds the semi-implicit capillary term dt L_cap u. */
+int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err);
+
+/* One step of size dt: velocities, Euler update, constraint projection,
+ * checks (finite, no inverted triangles).  DS_ENUMERIC on failure, with the
+ * state left at the last good positions. */
+int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
+
+/* Safety factor of the automatic step (stability bound ~1.27, docs/model.md). */
+#define DT_CAPILLARY 0.5
+#define DT_IMPLICIT 5.0
+
+#endif

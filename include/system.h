@@ -1,0 +1,86 @@
+/* system.h -- constraints and the enhanced friction system of the paper's
+ * Eq. (dynamic_enhanced), solved by dense LU every step.
+ *
+ * The droplet rows G0 u = F + sum_k lambda_k c_k with
+ *   G0 = X^{-1}(C_d + Y) + D        (D: contact-line and slip friction, per-vertex 3x3)
+ * are multiplied by the deflated single-layer matrix
+ *   Xd = X + beta ghat ghat^T,      ghat = grad V / |grad V|,
+ * so X^{-1} is never formed (SPEC section 4):
+ *   (C_d + Y + Xd D) u + sum_k (Xd c_k) lambda_k = Xd F,   c_k . u = r_k.
+ * Why the deflation: X maps the uniform-pressure force (f ~ n, parallel to
+ * grad V) to ~0 (int O.n dS = 0), so without it the pressure multiplier's
+ * column Xd grad V vanishes and the system is singular.  With it the volume
+ * multiplier carries the pressure (the Laplace pressure of a sphere, 2/a)
+ * and the factored matrix is well conditioned (rcond is reported).
+ *
+ * Ordering of unknowns: the 3 nv droplet velocities (vertex-major, x y z),
+ * then the constraint multipliers in the order they were added.
+ */
+#ifndef DS_SYSTEM_H
+#define DS_SYSTEM_H
+
+#include "common.h"
+
+/* Sparse constraint gradients c_k (rows of G_cons^T), CSR. */
+typedef struct constraints {
+    int m;            /* number of constraints */
+    int m_cap, nnz, nnz_cap;
+    int *start;       /* m+1 */
+    int *idx;         /* nnz indices into the 3nv velocity vector */
+    double *val;      /* nnz */
+    double *rate;     /* m: prescribed c_k . u (0 for a conserved constraint) */
+} constraints;
+
+void constraints_init(constraints *c);
+void constraints_clear(constraints *c);
+/* Start a new constraint with right-hand side rate; returns its index or -1. */
+int constraints_begin(constraints *c, double rate);
+/* Append one entry to the constraint begun last; returns 0 or -1 (memory). */
+int constraints_push(constraints *c, int idx, double val);
+void constraints_free(constraints *c);
+
+typedef struct enhanced_system {
+    int nu, m, n;     /* velocity unknowns, multipliers, order */
+    int n_cap;
+    double *K;        /* n*n, equation r in row r (row-major) */
+    double *b;        /* n */
+    double *sol;      /* n */
+    int *ipiv;        /* n */
+    double rcond;     /* reciprocal condition number (inf-norm) of the last factored K */
+    double t_assemble, t_factor; /* seconds spent in the last call */
+} enhanced_system;
+
+void enhanced_system_init(enhanced_system *s);
+void enhanced_system_free(enhanced_system *s);
+
+/* A scalar sparse matrix over vertices (CSR), acting on each of the three
+ * velocity components alike (L (x) I_3): the implicit capillary stiffness. */
+typedef struct vertex_csr {
+    int nv;
+    const int *start;   /* nv+1 */
+    const int *col;
+    const double *val;
+    double scale;       /* the matrix used is scale * val */
+} vertex_csr;
+
+/* Assemble K and b.  X, Y: (3nv)^2 row-major from stokes_assemble; Cd: 9 per
+ * vertex (the jump coefficients c_i as 3x3 blocks); D: 9 per vertex or NULL;
+ * L: extra friction-like stiffness (dt times the capillary Laplacian of the
+ * semi-implicit step) or NULL; beta: deflation weight; ghat: unit vector
+ * (3nv); F: force (3nv).  The droplet rows are
+ *   (C_d + Y + Xd (D + L)) u + Xd G_cons lambda = Xd F. */
+int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const double *Y,
+                             const double *Cd, const double *D, const vertex_csr *L,
+                             double beta, const double *ghat, const double *F,
+                             const constraints *c, ds_err *err);
+
+/* Factor by LU (LAPACKE dgetrf), estimate the condition number, solve.
+ * u (3nv) and lambda (m) receive the solution.  DS_ENUMERIC on a singular
+ * matrix or non-finite solution. */
+int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err *err);
+
+/* Jump coefficients from the rigid-mode identity: c_i = -sum_j Y_ij (3x3),
+ * so that (C_d + Y) annihilates translations exactly (SPEC section 4). */
+void jump_coefficients_from_identity(int nv, const double *Y, double *Cd);
+
+#endif

@@ -1,0 +1,26 @@
+#!/bin/sh
+# Regenerate every meshes/*.msh from its .geo source with gmsh (make meshes).
+# Running dropsheet never needs gmsh: the generated files are committed.
+# Output is gmsh ASCII 2.2.  Also writes the 4.1-format test fixture
+# tests/data/drop_coarse_v41.msh (same mesh as drop_coarse.msh).
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+cd "$here"
+command -v gmsh >/dev/null 2>&1 || { echo "generate.sh: gmsh not found (sh scripts/install-deps.sh meshes)" >&2; exit 1; }
+
+# mesh GEO NREF OUT [FORMAT]: mesh GEO, refine NREF times, write OUT
+mesh() {
+  tmp="$4.tmp.msh"
+  gmsh "$1" -save -setnumber nref "$2" -format "$3" -o "$tmp" -v 2 >/dev/null
+  mv "$tmp" "$4"
+  echo "generate.sh: $4"
+}
+
+mesh drop.geo 0 msh22 drop_coarse.msh
+mesh drop.geo 1 msh22 drop_fine.msh
+mesh sheet.geo 0 msh22 sheet_coarse.msh
+mesh sheet.geo 1 msh22 sheet_fine.msh
+mesh sphere.geo 0 msh22 sphere_1.msh
+mesh sphere.geo 1 msh22 sphere_2.msh
+mesh sphere.geo 2 msh22 sphere_3.msh
+mesh drop.geo 0 msh41 ../tests/data/drop_coarse_v41.msh

@@ -1,0 +1,130 @@
+/* main.c -- the command line of bin/dropsheet (SPEC section 7) and nothing
+ * else: parse, set the thread counts, dispatch, map the status to the exit
+ * code (0 success, 2 invalid input, 3 numerical failure). */
+#include <omp.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "common.h"
+#include "params.h"
+#include "protocol.h"
+
+#define DS_VERSION "0.1.0"
+
+/* OpenBLAS's own thread pool (its header is not needed for one call). */
+void openblas_set_num_threads(int);
+
+static void print_help(FILE *fp)
+{
+    ds_params d;
+    params_defaults(&d);
+    fprintf(fp,
+        "dropsheet " DS_VERSION " -- a viscous droplet on a thin elastic sheet (boundary elements)\n"
+        "\n"
+        "usage:\n"
+        "  dropsheet run --protocol P [--theta-eq DEG] [--thickness D] [--strain E]\n"
+        "                [--lateral clamped|controlled|free] [--tension T] [--mode L --amplitude A]\n"
+        "                [--mesh coarse|fine] [--drop-mesh FILE] [--sheet-mesh FILE]\n"
+        "                [--dt DT] [--t-end T] [--t-relax T] [--strain-rate R]\n"
+        "                [--out DIR] [--threads N] [--quiet]\n"
+        "  dropsheet bench --mesh coarse|fine --steps N [--protocol P] [--threads N]\n"
+        "  dropsheet --help | --version\n"
+        "\n"
+        "Lengths in units of the contact radius R0, times in units of tau0 (see docs/model.md).\n"
+        "Options take a value as the next argument or as --option=value.\n"
+        "\n"
+        "scene:\n"
+        "  --protocol P     clamped | isotropic | uniaxial | rigid | tension | free-drop\n"
+        "                   (required for run; bench default %s)\n"
+        "  --theta-eq DEG   Young angle, 10..170 degrees (default %g)\n"
+        "  --thickness D    sheet thickness, > 0 (default %g; paper 0.01..0.045)\n"
+        "  --strain E       final strain of isotropic/uniaxial, 0 <= E < 1 (default %g)\n"
+        "  --lateral BC     y-edges of uniaxial: clamped | controlled | free (default %s)\n"
+        "  --tension T      sheet tension of protocol tension, > 0 (default %g)\n"
+        "  --mode L         free-drop spherical-harmonic degree, integer 2..10 (default %d)\n"
+        "  --amplitude A    free-drop relative amplitude, |A| < 0.5 (default %g)\n"
+        "  --mesh M         coarse | fine (default coarse)\n"
+        "  --drop-mesh F    droplet mesh, gmsh ASCII (default meshes/drop_<M>.msh;\n"
+        "                   free-drop meshes/sphere_2.msh)\n"
+        "  --sheet-mesh F   sheet mesh, gmsh ASCII (default meshes/sheet_<M>.msh)\n"
+        "\n"
+        "time integration:\n"
+        "  --dt DT          fixed time step, >= 0; 0 = automatic stable step (default %g)\n"
+        "  --t-end T        end time, > 0; the run stops earlier at equilibrium (default %g)\n"
+        "  --t-relax T      relaxation before stretching, >= 0 (default %g)\n"
+        "  --strain-rate R  de/dt while stretching, > 0 (default %g)\n"
+        "\n"
+        "output and execution:\n"
+        "  --out DIR        output directory, created if needed (default %s)\n"
+        "                   summary.json, series.csv, drop_NNNN.vtu, sheet_NNNN.vtu\n"
+        "  --threads N      OpenMP and OpenBLAS threads, 0..4096; 0 = library default\n"
+        "                   (default %d)\n"
+        "  --quiet          no progress line; only errors on stderr\n"
+        "  --steps N        bench only: number of time steps, >= 1 (default %d)\n"
+        "  --help, --version\n"
+        "\n"
+        "bench also accepts the scene and time options of run and prints one JSON object\n"
+        "on stdout (per-step timings and a bare dgetrf of the same order).\n"
+        "exit status: 0 success, 2 invalid input, 3 numerical failure.\n",
+        params_protocol_name(d.protocol), d.theta_eq_deg, d.thickness, d.strain,
+        params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.t_end,
+        d.t_relax, d.strain_rate, d.out_dir, d.threads, d.steps);
+}
+
+/* The message as one line, whatever a callee put into it. */
+static void print_error(const ds_err *err)
+{
+    char line[DS_ERRLEN];
+    snprintf(line, sizeof line, "%s", err->msg[0] ? err->msg : "unknown error");
+    for (char *c = line; *c; c++)
+        if (*c == '\n' || *c == '\r')
+            *c = ' ';
+    fprintf(stderr, "dropsheet: error: %s\n", line);
+}
+
+static int exit_status(int rc)
+{
+    if (rc == DS_OK)
+        return 0;
+    return rc == DS_EINPUT ? 2 : 3;
+}
+
+static void set_threads(int n)
+{
+    if (n <= 0)
+        return;
+    omp_set_num_threads(n);
+    openblas_set_num_threads(n);
+}
+
+/* Help and version go to stdout; a failing stdout is an error, not silence. */
+static int print_info(int command, ds_err *err)
+{
+    if (command == CMD_HELP)
+        print_help(stdout);
+    else
+        printf("dropsheet %s\n", DS_VERSION);
+    if (fflush(stdout) != 0 || ferror(stdout))
+        return DS_FAIL(err, DS_ENUMERIC, "cannot write to standard output");
+    return DS_OK;
+}
+
+int main(int argc, char **argv)
+{
+    ds_params p;
+    ds_err err;
+    memset(&err, 0, sizeof err);
+    params_defaults(&p);
+    int rc = params_parse(&p, argc, argv, &err);
+    if (rc == DS_OK) {
+        if (p.command == CMD_HELP || p.command == CMD_VERSION) {
+            rc = print_info(p.command, &err);
+        } else {
+            set_threads(p.threads);
+            rc = p.command == CMD_BENCH ? protocol_bench(&p, &err) : protocol_run(&p, &err);
+        }
+    }
+    if (rc != DS_OK)
+        print_error(&err);
+    return exit_status(rc);
+}

@@ -1,0 +1,197 @@
+/* protocol.c -- the scenes of SPEC section 5 driven to equilibrium, their
+ * outputs (SPEC section 7) and the per-step benchmark. */
+#include "protocol.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "droplet.h"
+#include "freedrop.h"
+#include "output.h"
+#include "progress.h"
+#include "scene.h"
+#include "step.h"
+
+/* Equilibrium (SPEC section 4): every vertex slower than EQ_SPEED (in R0 per
+ * tau0) and the free energy changing by less than EQ_DENERGY relative per
+ * unit time, both over the last step. */
+#define EQ_SPEED 2e-3
+#define EQ_DENERGY 1e-3
+#define N_FRAMES 10 /* VTU frames written over a run, besides the final one */
+
+static const char *series_cols[] = {"t", "energy", "volume", "max_speed", "pressure", "dt",
+                                    "observable"};
+enum { NSERIES = 7 };
+
+static int write_drop_frame(const droplet_sim *s, const char *dir, const char *name, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    double *tag = malloc(sizeof(double) * (size_t)(m->nt + m->nv));
+    if (!tag)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory writing %s", name);
+    double *cls = tag + m->nt;
+    for (int t = 0; t < m->nt; t++)
+        tag[t] = m->tri_tag[t];
+    for (int i = 0; i < m->nv; i++)
+        cls[i] = m->vclass[i];
+    vtu_field f[3] = {{"velocity", VTU_POINT, 3, s->u},
+                      {"vertex_class", VTU_POINT, 1, cls},
+                      {"surface_tag", VTU_CELL, 1, tag}};
+    int rc = vtu_write(dir, name, m->nv, s->x, m->nt, m->tri, 3, f, err);
+    free(tag);
+    return rc;
+}
+
+/* The observable that the series follows: the P_l amplitude for the free
+ * drop, the mean contact angle for a droplet on a substrate. */
+static double observable(const droplet_sim *s)
+{
+    if (s->substrate == SUBSTRATE_NONE)
+        return freedrop_amplitude(&s->drop, s->x, s->p->mode_l);
+    return scene_mean_contact_angle(s);
+}
+
+static int load_droplet(const ds_params *p, int substrate, droplet_sim *s, ds_err *err)
+{
+    mesh m;
+    DS_TRY(mesh_read_msh(p->drop_mesh, MESH_DROPLET, &m, err));
+    if (substrate == SUBSTRATE_RIGID && m.ncl == 0) {
+        mesh_free(&m);
+        return DS_FAIL(err, DS_EINPUT, "%s: protocol rigid needs a droplet mesh with a cap (tag 1) "
+                                       "and a base (tag 2)", p->drop_mesh);
+    }
+    int rc = droplet_sim_init(s, p, &m, substrate, err);
+    if (rc != DS_OK) {
+        mesh_free(&m);
+        return rc;
+    }
+    if (substrate == SUBSTRATE_NONE) {
+        /* the decay rate is the result: integrate it to second order */
+        s->implicit = 0;
+        s->heun = 1;
+        freedrop_perturb(&s->drop, s->x, p->mode_l, p->amplitude, 1.0);
+        s->V0 = mesh_volume(&s->drop, s->x);
+    }
+    return DS_OK;
+}
+
+/* Relax a droplet scene (free-drop or rigid) until equilibrium or t_end. */
+static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
+{
+    DS_TRY(out_prepare_dir(p->out_dir, err));
+    droplet_sim s;
+    DS_TRY(load_droplet(p, substrate, &s, err));
+    double wall0 = omp_get_wtime();
+    double t_end = p->t_end;
+    if (substrate == SUBSTRATE_NONE) {
+        /* three e-folds of the theoretical decay are plenty for the fit */
+        double st = freedrop_rate_theory(p->mode_l, p->eta, 1.0);
+        if (3.0 / st < t_end)
+            t_end = 3.0 / st;
+    }
+    csv_table *series = csv_table_new(NSERIES, series_cols);
+    if (!series) {
+        droplet_sim_free(&s);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    }
+    progress pr;
+    progress_init(&pr, p->quiet, 0.0, t_end);
+    int rc = DS_OK, converged = 0, frame = 0;
+    double e_prev = droplet_free_energy(&s.drop, s.x, s.cos_theta_eq, NULL, NULL);
+    s.energy = e_prev;
+    s.volume = mesh_volume(&s.drop, s.x);
+    char name[64];
+    out_frame_name(name, sizeof name, "drop", frame++);
+    rc = write_drop_frame(&s, p->out_dir, name, err);
+    double next_frame = t_end / N_FRAMES;
+    double max_de = 0; /* largest energy increase in one step */
+    while (rc == DS_OK && s.t < t_end * (1 - 1e-12)) {
+        double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
+        if (s.t + dt > t_end)
+            dt = t_end - s.t;
+        rc = droplet_sim_step(&s, dt, err);
+        if (rc != DS_OK)
+            break;
+        double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s)};
+        rc = csv_table_add_row(series, row, err);
+        if (s.energy - e_prev > max_de)
+            max_de = s.energy - e_prev;
+        double de_rate = fabs(s.energy - e_prev) / (fabs(s.energy) * dt);
+        e_prev = s.energy;
+        progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
+        if (rc == DS_OK && s.t >= next_frame) {
+            out_frame_name(name, sizeof name, "drop", frame++);
+            rc = write_drop_frame(&s, p->out_dir, name, err);
+            next_frame += t_end / N_FRAMES;
+        }
+        if (substrate != SUBSTRATE_NONE && s.max_speed < EQ_SPEED && de_rate < EQ_DENERGY) {
+            converged = 1;
+            break;
+        }
+    }
+    progress_finish(&pr, s.steps, s.t, s.energy, s.max_speed);
+    int failed = rc;
+    ds_err ferr = *err;
+    /* Outputs are written for a failed run too: they hold the last good state. */
+    ds_err werr = {0};
+    int wrc = write_drop_frame(&s, p->out_dir, "drop_final.vtu", &werr);
+    if (wrc == DS_OK)
+        wrc = csv_table_write(series, p->out_dir, "series.csv", &werr);
+    if (wrc == DS_OK) {
+        scene_summary sum;
+        scene_measure(&s, series, &sum);
+        sum.converged = converged;
+        sum.wall_s = omp_get_wtime() - wall0;
+        sum.max_energy_increase = max_de;
+        wrc = scene_write_summary(p, &s, &sum, failed ? ferr.msg : NULL, &werr);
+        if (wrc == DS_OK && !p->quiet && !failed)
+            scene_print_metrics(p, &sum, stdout);
+    }
+    csv_table_free(series);
+    droplet_sim_free(&s);
+    if (failed) {
+        *err = ferr;
+        return failed;
+    }
+    if (wrc != DS_OK)
+        *err = werr;
+    return wrc;
+}
+
+int protocol_run(const ds_params *p, ds_err *err)
+{
+    switch (p->protocol) {
+    case PROTO_FREE_DROP:
+        return run_droplet_scene(p, SUBSTRATE_NONE, err);
+    case PROTO_RIGID:
+        return run_droplet_scene(p, SUBSTRATE_RIGID, err);
+    default:
+        return DS_FAIL(err, DS_EINPUT, "protocol '%s' needs the elastic sheet, not in this build",
+                       params_protocol_name(p->protocol));
+    }
+}
+
+int protocol_bench(const ds_params *p, ds_err *err)
+{
+    int substrate = p->protocol == PROTO_FREE_DROP ? SUBSTRATE_NONE : SUBSTRATE_RIGID;
+    if (p->protocol != PROTO_FREE_DROP && p->protocol != PROTO_RIGID)
+        return DS_FAIL(err, DS_EINPUT, "bench: protocol '%s' not in this build",
+                       params_protocol_name(p->protocol));
+    droplet_sim s;
+    DS_TRY(load_droplet(p, substrate, &s, err));
+    double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
+    /* one step outside the timing: first-touch of the big arrays */
+    int rc = droplet_sim_step(&s, dt, err);
+    s.t_assembly = s.t_factor = s.t_other = 0;
+    double w0 = omp_get_wtime();
+    for (int k = 0; k < p->steps && rc == DS_OK; k++)
+        rc = droplet_sim_step(&s, dt, err);
+    double wall = omp_get_wtime() - w0;
+    if (rc == DS_OK)
+        rc = scene_print_bench(p, &s, wall, stdout, err);
+    droplet_sim_free(&s);
+    return rc;
+}

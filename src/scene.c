@@ -1,0 +1,221 @@
+/* scene.c -- measurements, summary.json and the benchmark report. */
+#include "scene.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "droplet.h"
+#include "freedrop.h"
+#include "metrics.h"
+
+#define DEG (180.0 / M_PI)
+
+double scene_mean_contact_angle(const droplet_sim *s)
+{
+    const mesh *m = &s->drop;
+    if (m->ncl == 0)
+        return NAN;
+    double *th = malloc(sizeof(double) * 2 * (size_t)m->ncl);
+    if (!th)
+        return NAN;
+    double *l = th + m->ncl;
+    contact_line_angles(m, &s->ce, s->x, th);
+    contact_line_lengths(m, s->x, l);
+    double a = 0, w = 0;
+    for (int k = 0; k < m->ncl; k++) {
+        a += th[k] * l[k];
+        w += l[k];
+    }
+    free(th);
+    return a / w * DEG;
+}
+
+/* Decay rate of the observable column: fit log|a| over the samples between
+ * 0.3 and 2.5 e-folds of the theoretical rate (skips the start-up transient
+ * of modes the mesh excites and the round-off floor). */
+static void fit_decay(const droplet_sim *s, const csv_table *series, scene_summary *out)
+{
+    double st = freedrop_rate_theory(s->p->mode_l, s->p->eta, 1.0);
+    size_t n = series->nrow, k = 0;
+    double *t = malloc(sizeof(double) * (n + 1)), *a = malloc(sizeof(double) * (n + 1));
+    if (t && a)
+        for (size_t r = 0; r < n; r++) {
+            double tr = csv_table_get(series, r, 0);
+            if (tr >= 0.3 / st && tr <= 2.5 / st) {
+                t[k] = tr;
+                a[k] = csv_table_get(series, r, 6);
+                k++;
+            }
+        }
+    out->decay_rate_theory = st;
+    out->decay_rate = k >= 3 ? fit_exponential_rate((int)k, t, a, NULL) : NAN;
+    out->decay_rel_error = out->decay_rate / st - 1.0;
+    free(t);
+    free(a);
+}
+
+void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary *out)
+{
+    memset(out, 0, sizeof *out);
+    const mesh *m = &s->drop;
+    out->steps = s->steps;
+    out->t_final = s->t;
+    out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
+    out->volume_rel_error = (mesh_volume(m, s->x) - s->V0) / s->V0;
+    out->min_angle_deg = mesh_min_angle_deg(m, s->x);
+    out->rcond = s->rcond;
+    out->dense_n = s->es.n;
+    double nan = NAN;
+    out->h_l = out->h_u = out->h = out->theta_l_deg = out->theta_u_deg = nan;
+    out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
+    out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
+    out->decay_rate = out->decay_rate_theory = out->decay_rel_error = nan;
+    if (s->substrate == SUBSTRATE_NONE) {
+        fit_decay(s, series, out);
+        return;
+    }
+    metrics_opts o;
+    metrics_opts_default(&o);
+    o.n_lens = s->p->n_lens;
+    metrics mt;
+    ds_err err = {0};
+    if (droplet_metrics(m, s->x, &o, &mt, &err) != DS_OK)
+        return; /* the metrics stay NaN (null in JSON); the run itself is fine */
+    out->h_l = mt.h_l;
+    out->h_u = mt.h_u;
+    out->h = mt.h;
+    out->theta_l_deg = mt.theta_l * DEG;
+    out->theta_u_deg = mt.theta_u * DEG;
+    out->theta_macro_deg = mt.theta_macro * DEG;
+    out->theta_micro_deg = mt.theta_micro * DEG;
+    out->contact_radius = mt.contact_radius;
+    out->aspect_ratio = mt.aspect_ratio;
+    out->dtheta_rel = mt.dtheta_rel;
+    out->focal_length = mt.focal_length;
+}
+
+int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_summary *sum,
+                        const char *failure, ds_err *err)
+{
+    out_json j;
+    out_json_begin(&j);
+    out_json_str(&j, "protocol", params_protocol_name(p->protocol));
+    out_json_inputs(&j, p, "inputs");
+    out_json_str(&j, "drop_mesh", p->drop_mesh);
+    out_json_int(&j, "drop_vertices", s->drop.nv);
+    out_json_bool(&j, "converged", sum->converged);
+    out_json_str(&j, "status", failure ? "numerical failure" : "ok");
+    if (failure)
+        out_json_str(&j, "error", failure);
+    out_json_int(&j, "steps", sum->steps);
+    out_json_num(&j, "t_final", sum->t_final);
+    out_json_num(&j, "wall_s", sum->wall_s);
+    out_json_num(&j, "time_per_step_s", sum->steps ? sum->wall_s / sum->steps : NAN);
+    out_json_int(&j, "dense_n", sum->dense_n);
+    out_json_num(&j, "rcond", sum->rcond);
+    out_json_num(&j, "h_l", sum->h_l);
+    out_json_num(&j, "h_u", sum->h_u);
+    out_json_num(&j, "h", sum->h);
+    out_json_num(&j, "theta_l_deg", sum->theta_l_deg);
+    out_json_num(&j, "theta_u_deg", sum->theta_u_deg);
+    out_json_num(&j, "theta_macro_deg", sum->theta_macro_deg);
+    out_json_num(&j, "theta_micro_deg", sum->theta_micro_deg);
+    out_json_num(&j, "contact_radius", sum->contact_radius);
+    out_json_num(&j, "aspect_ratio", sum->aspect_ratio);
+    out_json_num(&j, "dtheta_rel", sum->dtheta_rel);
+    out_json_num(&j, "focal_length", sum->focal_length);
+    out_json_num(&j, "volume_rel_error", sum->volume_rel_error);
+    out_json_num(&j, "energy", sum->energy);
+    out_json_num(&j, "max_energy_increase", sum->max_energy_increase);
+    out_json_num(&j, "min_angle_deg", sum->min_angle_deg);
+    if (p->protocol == PROTO_FREE_DROP) {
+        out_json_num(&j, "decay_rate", sum->decay_rate);
+        out_json_num(&j, "decay_rate_theory", sum->decay_rate_theory);
+        out_json_num(&j, "decay_rel_error", sum->decay_rel_error);
+    }
+    int rc = out_json_end(&j, err);
+    if (rc == DS_OK)
+        rc = out_json_write(&j, p->out_dir, "summary.json", err);
+    out_json_free(&j);
+    return rc;
+}
+
+void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
+{
+    fprintf(fp, "%s: %s after %ld steps, t = %.4g, wall %.2f s (%.3g s/step)\n",
+            params_protocol_name(p->protocol), sum->converged ? "converged" : "stopped at t_end",
+            sum->steps, sum->t_final, sum->wall_s, sum->steps ? sum->wall_s / sum->steps : 0.0);
+    if (p->protocol == PROTO_FREE_DROP) {
+        fprintf(fp, "  decay rate %.5g (theory %.5g, rel. error %+.4f)\n", sum->decay_rate,
+                sum->decay_rate_theory, sum->decay_rel_error);
+    } else {
+        fprintf(fp, "  h_l %.5f  h_u %.5f  h %.5f  contact radius %.5f\n", sum->h_l, sum->h_u,
+                sum->h, sum->contact_radius);
+        fprintf(fp, "  theta_l %.3f  theta_u %.3f  theta_macro %.3f  theta_micro %.3f deg\n",
+                sum->theta_l_deg, sum->theta_u_deg, sum->theta_macro_deg, sum->theta_micro_deg);
+        fprintf(fp, "  aspect ratio %.5f  dtheta_rel %.5f  focal length %.5g\n", sum->aspect_ratio,
+                sum->dtheta_rel, sum->focal_length);
+    }
+    fprintf(fp, "  volume rel. error %.3g  energy %.8g  min angle %.2f deg\n",
+            sum->volume_rel_error, sum->energy, sum->min_angle_deg);
+    fprintf(fp, "  written to %s/\n", p->out_dir);
+}
+
+/* Seconds for one LAPACKE dgetrf of a random, diagonally weighted matrix of
+ * order n: the floor that one step of the enhanced system cannot go below. */
+static double time_dgetrf(int n)
+{
+    double *A = malloc(sizeof(double) * (size_t)n * (size_t)n);
+    int *ip = malloc(sizeof(int) * (size_t)n);
+    if (!A || !ip) {
+        free(A);
+        free(ip);
+        return NAN;
+    }
+    unsigned long long st = 12345;
+    double best = INFINITY;
+    for (int rep = 0; rep < 3; rep++) {
+        for (size_t k = 0; k < (size_t)n * (size_t)n; k++) {
+            st = st * 6364136223846793005ULL + 1442695040888963407ULL;
+            A[k] = (double)(st >> 11) / 9007199254740992.0 - 0.5;
+        }
+        for (int k = 0; k < n; k++)
+            A[(size_t)k * n + k] += n;
+        double t0 = omp_get_wtime();
+        LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, A, n, ip);
+        double t1 = omp_get_wtime() - t0;
+        if (t1 < best)
+            best = t1;
+    }
+    free(A);
+    free(ip);
+    return best;
+}
+
+int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FILE *fp,
+                      ds_err *err)
+{
+    int steps = p->steps;
+    out_json j;
+    out_json_begin(&j);
+    out_json_str(&j, "mesh", p->fine ? "fine" : "coarse");
+    out_json_str(&j, "protocol", params_protocol_name(p->protocol));
+    out_json_int(&j, "threads", omp_get_max_threads());
+    out_json_int(&j, "steps", steps);
+    out_json_int(&j, "dense_n", s->es.n);
+    out_json_num(&j, "time_per_step_s", wall / steps);
+    out_json_num(&j, "assembly_s", s->t_assembly / steps);
+    out_json_num(&j, "sheet_s", 0.0);
+    out_json_num(&j, "factor_s", s->t_factor / steps);
+    out_json_num(&j, "other_s", (wall - s->t_assembly - s->t_factor) / steps);
+    out_json_num(&j, "dgetrf_s", time_dgetrf(s->es.n));
+    out_json_num(&j, "kernel_evals_per_step", (double)s->n_eval / (steps + 1));
+    int rc = out_json_end(&j, err);
+    if (rc == DS_OK)
+        rc = out_json_print(&j, fp, err);
+    out_json_free(&j);
+    return rc;
+}

@@ -1,0 +1,354 @@
+/* step.c -- time integration of the droplet (paper Eq. dynamic_enhanced). */
+#include "step.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "droplet.h"
+#include "remesh.h"
+
+int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate, ds_err *err)
+{
+    memset(s, 0, sizeof *s);
+    s->p = p;
+    s->drop = *m;
+    memset(m, 0, sizeof *m);
+    s->substrate = substrate;
+    s->cos_theta_eq = cos(p->theta_eq_deg * M_PI / 180.0);
+    int nv = s->drop.nv;
+    size_t n = 3 * (size_t)nv;
+    s->x = malloc(sizeof(double) * n);
+    s->X = malloc(sizeof(double) * n * n);
+    s->Y = malloc(sizeof(double) * n * n);
+    s->Cd = malloc(sizeof(double) * 9 * (size_t)nv);
+    s->D = calloc(9 * (size_t)nv, sizeof(double));
+    s->F = malloc(sizeof(double) * n);
+    s->work = malloc(sizeof(double) * n);
+    s->u = calloc(n, sizeof(double));
+    s->ghat = malloc(sizeof(double) * n);
+    s->lambda = malloc(sizeof(double) * (n + 8));
+    s->R = malloc(sizeof(double) * 6 * n);
+    s->xold = malloc(sizeof(double) * n);
+    s->u1 = malloc(sizeof(double) * n);
+    if (!s->x || !s->X || !s->Y || !s->Cd || !s->D || !s->F || !s->work || !s->u || !s->ghat ||
+        !s->lambda || !s->R || !s->xold || !s->u1) {
+        droplet_sim_free(s);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory for a droplet of %d vertices", nv);
+    }
+    memcpy(s->x, s->drop.x0, sizeof(double) * n);
+    if (s->drop.ncl > 0) {
+        int rc = contact_line_edges_init(&s->drop, &s->ce, err);
+        s->theta_cl = malloc(sizeof(double) * 5 * (size_t)s->drop.ncl);
+        if (rc != DS_OK || !s->theta_cl) {
+            droplet_sim_free(s);
+            return rc != DS_OK ? rc : DS_FAIL(err, DS_ENUMERIC, "out of memory");
+        }
+        s->l_cl = s->theta_cl + s->drop.ncl;
+        s->nu_cl = s->l_cl + s->drop.ncl;
+    }
+    s->V0 = mesh_volume(&s->drop, s->x);
+    s->implicit = 1;
+    s->remesh_every = substrate == SUBSTRATE_RIGID ? 10 : 0;
+    if (capillary_stiffness_init(&s->Lcap, &s->drop)) {
+        droplet_sim_free(s);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    }
+    constraints_init(&s->cons);
+    enhanced_system_init(&s->es);
+    stokes_quad_defaults(&s->qo);
+    return DS_OK;
+}
+
+void droplet_sim_free(droplet_sim *s)
+{
+    if (s->theta_cl)
+        contact_line_edges_free(&s->ce);
+    free(s->theta_cl);
+    mesh_free(&s->drop);
+    free(s->x);
+    free(s->X);
+    free(s->Y);
+    free(s->Cd);
+    free(s->D);
+    free(s->F);
+    free(s->work);
+    free(s->u);
+    free(s->ghat);
+    free(s->lambda);
+    free(s->R);
+    free(s->xold);
+    free(s->u1);
+    capillary_stiffness_free(&s->Lcap);
+    constraints_free(&s->cons);
+    enhanced_system_free(&s->es);
+    memset(s, 0, sizeof *s);
+}
+
+static double min_edge(const mesh *m, const double *x)
+{
+    double h = INFINITY;
+    for (int e = 0; e < m->ne; e++) {
+        const double *a = x + 3 * m->edge[2 * e], *b = x + 3 * m->edge[2 * e + 1];
+        double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                        (a[2] - b[2]) * (a[2] - b[2]));
+        if (d < h)
+            h = d;
+    }
+    return h;
+}
+
+double droplet_sim_auto_dt(const droplet_sim *s)
+{
+    /* Stokes relaxation of a mesh-scale capillary ripple (wavenumber pi/h):
+     * rate gamma k / (2 eta), so explicit Euler is stable for
+     * dt < 4 eta h / (pi gamma) ~ 1.27 eta h.  gamma = 1 in our units. */
+    double c = s->implicit ? DT_IMPLICIT : DT_CAPILLARY;
+    return c * s->p->eta * min_edge(&s->drop, s->x);
+}
+
+static int is_base(const mesh *m, int i)
+{
+    return m->vclass[i] == VTX_BASE || m->vclass[i] == VTX_CONTACT;
+}
+
+/* Constraints of this substrate: volume (multiplier = pressure p0), base on
+ * the plane (one multiplier per base vertex), or the six rigid motions of a
+ * free drop that no force resists. */
+static int build_constraints(droplet_sim *s, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    int nv = m->nv, n = 3 * nv;
+    constraints *c = &s->cons;
+    constraints_clear(c);
+    mesh_volume_gradient(m, s->x, s->work);
+    int fail = constraints_begin(c, 0.0) < 0;
+    for (int k = 0; k < n && !fail; k++)
+        fail = constraints_push(c, k, s->work[k]);
+    if (s->substrate == SUBSTRATE_RIGID) {
+        for (int i = 0; i < nv && !fail; i++)
+            if (is_base(m, i))
+                fail = constraints_begin(c, 0.0) < 0 || constraints_push(c, 3 * i + 2, 1.0);
+    } else {
+        droplet_rigid_modes(nv, s->x, s->R);
+        for (int k = 0; k < 6 && !fail; k++) {
+            fail = constraints_begin(c, 0.0) < 0;
+            for (int j = 0; j < n && !fail; j++)
+                if (s->R[k * n + j] != 0)
+                    fail = constraints_push(c, j, s->R[k * n + j]);
+        }
+    }
+    if (fail)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory building constraints");
+    return DS_OK;
+}
+
+/* Friction of a droplet on the rigid plane, per vertex 3x3 blocks D:
+ * contact-line friction P_cl^T M P_cl (paper Eq. cl_friction_matrix) on the
+ * in-plane normal to the line, and Navier slip P^T Q P (Q_ii = eta/l_s A_i)
+ * on the tangential velocity of the wetted base.  The substrate does not
+ * move, so G_slip contributes nothing here. */
+static void friction_rigid_substrate(droplet_sim *s)
+{
+    const mesh *m = &s->drop;
+    const ds_params *p = s->p;
+    memset(s->D, 0, sizeof(double) * 9 * (size_t)m->nv);
+    mesh_vertex_areas(m, s->x, s->work);
+    for (int i = 0; i < m->nv; i++)
+        if (m->vclass[i] == VTX_BASE) {
+            double q = p->eta / p->slip_length * s->work[i];
+            s->D[9 * i + 0] = q;
+            s->D[9 * i + 4] = q;
+        }
+    contact_line_angles(m, &s->ce, s->x, s->theta_cl);
+    contact_line_lengths(m, s->x, s->l_cl);
+    contact_line_normals(m, &s->ce, s->x, s->nu_cl);
+    for (int k = 0; k < m->ncl; k++) {
+        double th = s->theta_cl[k];
+        double mk = 2.0 * p->eta * p->log_zeta_ls * s->l_cl[k] * sin(th) * sin(th) /
+                    (th - sin(th) * cos(th));
+        const double *nu = s->nu_cl + 3 * k;
+        double *Dk = s->D + 9 * m->cl[k];
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                Dk[3 * a + b] = mk * nu[a] * nu[b];
+    }
+}
+
+/* The paper's jump coefficients: c_i = 1/2 on smooth parts, theta_i/2pi on
+ * the contact line (isotropic). */
+static void jump_coefficients_geometric(droplet_sim *s)
+{
+    const mesh *m = &s->drop;
+    memset(s->Cd, 0, sizeof(double) * 9 * (size_t)m->nv);
+    for (int i = 0; i < m->nv; i++)
+        s->Cd[9 * i] = s->Cd[9 * i + 4] = s->Cd[9 * i + 8] = 0.5;
+    if (m->ncl > 0) {
+        contact_line_angles(m, &s->ce, s->x, s->theta_cl);
+        for (int k = 0; k < m->ncl; k++) {
+            double c = s->theta_cl[k] / (2 * M_PI);
+            double *C = s->Cd + 9 * m->cl[k];
+            C[0] = C[4] = C[8] = c;
+        }
+    }
+}
+
+int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    int nv = m->nv, n = 3 * nv;
+    double t0 = omp_get_wtime();
+    long long nev = 0;
+    if (stokes_assemble(nv, s->x, m->nt, m->tri, s->p->eta, &s->qo, s->X, s->Y, &nev))
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory in the Stokes assembly");
+    s->n_eval += nev;
+    double t1 = omp_get_wtime();
+    s->t_assembly += t1 - t0;
+
+    jump_coefficients_from_identity(nv, s->Y, s->Cd);
+    if (s->jump_geometric)
+        jump_coefficients_geometric(s);
+    droplet_capillary_force(m, s->x, s->cos_theta_eq, s->F, s->work);
+    if (s->substrate == SUBSTRATE_RIGID)
+        friction_rigid_substrate(s);
+    DS_TRY(build_constraints(s, err));
+    /* deflation direction: the volume gradient (first constraint) */
+    double g2 = 0;
+    mesh_volume_gradient(m, s->x, s->ghat);
+    for (int k = 0; k < n; k++)
+        g2 += s->ghat[k] * s->ghat[k];
+    g2 = 1.0 / sqrt(g2);
+    double beta = 0;
+    for (int k = 0; k < n; k++) {
+        s->ghat[k] *= g2;
+        beta += s->X[(size_t)k * n + k];
+    }
+    beta /= n;
+    vertex_csr L = {nv, s->Lcap.start, s->Lcap.col, s->Lcap.val, dt};
+    int use_L = s->implicit && dt > 0;
+    if (use_L)
+        capillary_stiffness_eval(&s->Lcap, m, s->x, MESH_TAG_CAP);
+    DS_TRY(enhanced_system_assemble(&s->es, nv, s->X, s->Y, s->Cd,
+                                    s->substrate == SUBSTRATE_NONE ? NULL : s->D,
+                                    use_L ? &L : NULL, beta, s->ghat, s->F, &s->cons, err));
+    DS_TRY(enhanced_system_solve(&s->es, s->u, s->lambda, err));
+    s->t_factor += s->es.t_factor;
+    s->t_other += omp_get_wtime() - t1 - s->es.t_factor;
+    /* the multiplier enters as G0 u = F - lambda grad V: pressure p0 = -lambda */
+    s->pressure = -s->lambda[0];
+    s->rcond = s->es.rcond;
+    double vmax = 0;
+    for (int i = 0; i < nv; i++) {
+        const double *v = s->u + 3 * i;
+        double sp = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if (sp > vmax)
+            vmax = sp;
+    }
+    s->max_speed = vmax;
+    return DS_OK;
+}
+
+/* Restore V = V0 by moving the non-base vertices along the volume gradient
+ * (Newton on s: V(x + s g) = V0); base vertices stay on the plane. */
+static void project_volume(droplet_sim *s)
+{
+    const mesh *m = &s->drop;
+    int nv = m->nv;
+    for (int it = 0; it < 3; it++) {
+        double V = mesh_volume(m, s->x);
+        mesh_volume_gradient(m, s->x, s->work);
+        double gg = 0;
+        for (int i = 0; i < nv; i++) {
+            if (s->substrate == SUBSTRATE_RIGID && is_base(m, i))
+                for (int a = 0; a < 3; a++)
+                    s->work[3 * i + a] = 0;
+            for (int a = 0; a < 3; a++)
+                gg += s->work[3 * i + a] * s->work[3 * i + a];
+        }
+        double step = (s->V0 - V) / gg;
+        for (int k = 0; k < 3 * nv; k++)
+            s->x[k] += step * s->work[k];
+        if (fabs(s->V0 - V) < 1e-15 * s->V0)
+            break;
+    }
+}
+
+static int check_state(droplet_sim *s, const double *xold, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    for (int k = 0; k < 3 * m->nv; k++)
+        if (!isfinite(s->x[k]))
+            return DS_FAIL(err, DS_ENUMERIC, "non-finite vertex position at t=%.6g (step %ld)",
+                           s->t, s->steps);
+    for (int t = 0; t < m->nt; t++) {
+        const int *v = m->tri + 3 * t;
+        double n0[3], n1[3];
+        for (int pass = 0; pass < 2; pass++) {
+            const double *x = pass ? s->x : xold;
+            const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
+            double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+            double *nn = pass ? n1 : n0;
+            nn[0] = e1[1] * e2[2] - e1[2] * e2[1];
+            nn[1] = e1[2] * e2[0] - e1[0] * e2[2];
+            nn[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        }
+        double dot = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
+        if (dot <= 0)
+            return DS_FAIL(err, DS_ENUMERIC,
+                           "triangle %d inverted at t=%.6g (step %ld, dt=%.3g): time step too large "
+                           "or mesh tangled",
+                           t, s->t, s->steps, s->dt_last);
+    }
+    return DS_OK;
+}
+
+int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    int n = 3 * m->nv;
+    double *xold = s->xold;
+    memcpy(xold, s->x, sizeof(double) * (size_t)n);
+    int rc = droplet_sim_velocities(s, dt, err);
+    if (rc == DS_OK && s->heun) {
+        /* Heun: predictor x + dt u1, corrector with the mean velocity */
+        memcpy(s->u1, s->u, sizeof(double) * (size_t)n);
+        for (int k = 0; k < n; k++)
+            s->x[k] = xold[k] + dt * s->u1[k];
+        rc = droplet_sim_velocities(s, 0.0, err);
+        memcpy(s->x, xold, sizeof(double) * (size_t)n);
+        for (int k = 0; k < n; k++)
+            s->u[k] = 0.5 * (s->u[k] + s->u1[k]);
+    }
+    if (rc != DS_OK) {
+        memcpy(s->x, xold, sizeof(double) * (size_t)n);
+        return rc;
+    }
+    double t0 = omp_get_wtime();
+    for (int k = 0; k < n; k++)
+        s->x[k] += dt * s->u[k];
+    if (s->substrate == SUBSTRATE_RIGID)
+        for (int i = 0; i < m->nv; i++)
+            if (is_base(m, i))
+                s->x[3 * i + 2] = 0.0;
+    if (s->remesh_every > 0 && (s->steps + 1) % s->remesh_every == 0) {
+        remesh_opts ro;
+        remesh_defaults(&ro);
+        ro.base_planar = s->substrate == SUBSTRATE_RIGID;
+        remesh_droplet(m, s->x, &ro, s->X); /* X is free scratch until the next assembly */
+    }
+    project_volume(s);
+    s->dt_last = dt;
+    rc = check_state(s, xold, err);
+    if (rc != DS_OK) {
+        memcpy(s->x, xold, sizeof(double) * (size_t)n); /* keep the last good state */
+        return rc;
+    }
+    s->t += dt;
+    s->steps++;
+    s->volume = mesh_volume(m, s->x);
+    s->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
+    s->t_other += omp_get_wtime() - t0;
+    return DS_OK;
+}
