@@ -16,6 +16,8 @@ typedef struct scene_summary {
     double contact_radius, aspect_ratio, dtheta_rel, focal_length;
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
     int dense_n;
+    /* substrate: rate of the exponential approach of the mean contact angle */
+    double relax_rate;
     /* free drop */
     double decay_rate, decay_rate_theory, decay_rel_error;
 } scene_summary;

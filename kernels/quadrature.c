@@ -106,6 +106,42 @@ tri_rule tri_rule_get(int n)
     }
 }
 
+/* Rules on the dual quadrilateral (0,0), (1/2,0), (1/3,1/3), (0,1/2).  The
+ * degree-2 and degree-3 rules solve its moment equations with symmetric
+ * points inside it and positive weights: the degree-3 rule (two symmetric
+ * pairs) is the unique such solution; the degree-2 rule (a diagonal point and
+ * a pair) is one member of a one-parameter family.  Exactness is checked by
+ * tests/test_stokes.c (quadrilateral_rules_exact). */
+static const double quad1_xi[1] = {7.0 / 36.0}, quad1_eta[1] = {7.0 / 36.0}, quad1_w[1] = {1.0};
+static const double quad2_xi[2] = {5.0 / 18.0, 1.0 / 9.0}, quad2_eta[2] = {1.0 / 9.0, 5.0 / 18.0};
+static const double quad2_w[2] = {0.5, 0.5};
+#define Q3D 0.058678827013843235
+#define Q3A 0.11627311220239923
+#define Q3B 0.34649946231594075
+#define Q3WD 0.21389836178617044
+#define Q3WP 0.3930508191069148
+static const double quad3_xi[3] = {Q3D, Q3A, Q3B}, quad3_eta[3] = {Q3D, Q3B, Q3A};
+static const double quad3_w[3] = {Q3WD, Q3WP, Q3WP};
+#define Q4A 0.3661803126357629
+#define Q4B 0.13755801801341863
+#define Q4C 0.027195092146284128
+#define Q4D 0.18701529515325002
+#define Q4WA 0.30166086832317396
+#define Q4WC 0.19833913167682607
+static const double quad4_xi[4] = {Q4A, Q4B, Q4C, Q4D}, quad4_eta[4] = {Q4B, Q4A, Q4D, Q4C};
+static const double quad4_w[4] = {Q4WA, Q4WA, Q4WC, Q4WC};
+
+quad_rule quad_rule_get(int n)
+{
+    switch (n) {
+    case 1: return (quad_rule){1, 1, quad1_xi, quad1_eta, quad1_w};
+    case 2: return (quad_rule){2, 1, quad2_xi, quad2_eta, quad2_w};
+    case 3: return (quad_rule){3, 2, quad3_xi, quad3_eta, quad3_w};
+    case 4: return (quad_rule){4, 3, quad4_xi, quad4_eta, quad4_w};
+    default: return (quad_rule){0, 0, 0, 0, 0};
+    }
+}
+
 void dual_subtriangle(const double *v0, const double *v1, const double *v2, int k, int s,
                       double S[3][3])
 {

@@ -23,13 +23,12 @@
 /* Points per sub-triangle of the rule used on medium-distance panels and on
  * the leaves of the adaptive subdivision of near panels (a tri_rule_get size). */
 #ifndef QUAD_MEDIUM_POINTS
-#define QUAD_MEDIUM_POINTS 3
+#define QUAD_MEDIUM_POINTS 6
 #endif
-/* Points per sub-triangle of the far-field rule: the centroid of each of the
- * six sub-triangles (two points per dual quadrilateral).  Both may be set on
- * the compiler's command line for the accuracy study only. */
+/* Points per dual quadrilateral of the far-field rule (a quad_rule_get size).
+ * Both may be set on the compiler's command line for the accuracy study only. */
 #ifndef QUAD_FAR_POINTS
-#define QUAD_FAR_POINTS 1
+#define QUAD_FAR_POINTS 4
 #endif
 
 /* Gauss-Legendre rule with n points on [0,1] (weights sum to 1).
@@ -48,6 +47,23 @@ typedef struct tri_rule {
 
 /* The rule with n points, n in {1, 3, 6, 7, 12}; any other n gives n = 0. */
 tri_rule tri_rule_get(int n);
+
+/* A rule on the dual quadrilateral of a corner: point q is
+ *   v_k + xi[q] (v_{k+1} - v_k) + eta[q] (v_{k+2} - v_k),
+ * weight w[q] (the weights sum to 1: multiply by the quadrilateral's area, a
+ * third of the triangle's).  In these coordinates the quadrilateral
+ * (v_k, m_{k,k+1}, c, m_{k-1,k}) is the same for every triangle and corner,
+ * and an affine map keeps polynomial degree, so one table serves all.  The
+ * rules are symmetric under xi <-> eta, so orientation does not matter. */
+typedef struct quad_rule {
+    int n;
+    int degree;
+    const double *xi, *eta, *w;
+} quad_rule;
+
+/* n = 1: the quadrilateral's centroid; 2: the centroids of its two
+ * sub-triangles; 3: degree 2; 4: degree 3.  Any other n gives n = 0. */
+quad_rule quad_rule_get(int n);
 
 /* Sub-triangle s (0 or 1) of the dual quadrilateral of corner k (0..2) of the
  * triangle v[0], v[1], v[2]:  s = 0: (v_k, m_{k,k+1}, c),  s = 1: (v_k, c, m_{k-1,k}),

@@ -79,6 +79,21 @@ static int rule_on(const double *ri, const double S[3][3], const double *n, tri_
     return rule.n;
 }
 
+/* The far rule on the dual quadrilateral of corner k of triangle v (area_t
+ * its area); returns the kernel evaluations. */
+static int quad_on(const double *ri, const double *const v[3], int k, double area_t,
+                   const double *n, quad_rule rule, double o[6], double t[6])
+{
+    const double *a = v[k], *b = v[(k + 1) % 3], *c = v[(k + 2) % 3];
+    for (int q = 0; q < rule.n; q++) {
+        double r[3];
+        for (int d = 0; d < 3; d++)
+            r[d] = a[d] + rule.xi[q] * (b[d] - a[d]) + rule.eta[q] * (c[d] - a[d]);
+        kernel_point(ri, r, n, area_t / 3.0 * rule.w[q], o, t);
+    }
+    return rule.n;
+}
+
 /* Near panels: split S into four at its edge midpoints while the target is
  * closer than near_ratio times the piece's size, then the medium rule. */
 static int near_on(const double *ri, const double S[3][3], const double *n, int depth,
@@ -188,7 +203,8 @@ int stokes_assemble_ref(int nv, const double *x, int nt, const int *tri, double 
     memset(X, 0, N * N * sizeof *X);
     memset(Y, 0, N * N * sizeof *Y);
     long long evals = 0;
-    const tri_rule far = tri_rule_get(QUAD_FAR_POINTS), medium = tri_rule_get(QUAD_MEDIUM_POINTS);
+    const quad_rule far = quad_rule_get(QUAD_FAR_POINTS);
+    const tri_rule medium = tri_rule_get(QUAD_MEDIUM_POINTS);
 
     for (int i = 0; i < nv; i++) {
         const double *ri = x + 3 * i;
@@ -209,7 +225,7 @@ int stokes_assemble_ref(int nv, const double *x, int nt, const int *tri, double 
             double nl = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             for (int d = 0; d < 3; d++)
                 n[d] /= nl;
-            double h = tri_size(T);
+            double h = tri_size(T), area_t = 0.5 * nl;
             double d2 = (c[0] - ri[0]) * (c[0] - ri[0]) + (c[1] - ri[1]) * (c[1] - ri[1]) +
                         (c[2] - ri[2]) * (c[2] - ri[2]);
             int incident = tri[3 * t] == i || tri[3 * t + 1] == i || tri[3 * t + 2] == i;
@@ -218,14 +234,15 @@ int stokes_assemble_ref(int nv, const double *x, int nt, const int *tri, double 
             for (int k = 0; k < 3; k++) {
                 int j = tri[3 * t + k];
                 double so[6] = {0}, st[6] = {0};
-                for (int s = 0; s < 2; s++) {
+                if (tier == QUAD_FAR)
+                    evals += quad_on(ri, v, k, area_t, n, far, so, st);
+                for (int s = 0; s < 2 && tier != QUAD_FAR; s++) {
                     double S[3][3];
                     dual_subtriangle(v[0], v[1], v[2], k, s, S);
                     switch (tier) {
                     case QUAD_INCIDENT: evals += incident_on(ri, S, n, h, order, gx, gw, so); break;
                     case QUAD_NEAR: evals += near_on(ri, S, n, 0, &op, so, st); break;
-                    case QUAD_MEDIUM: evals += rule_on(ri, S, n, medium, so, st); break;
-                    default: evals += rule_on(ri, S, n, far, so, st); break;
+                    default: evals += rule_on(ri, S, n, medium, so, st); break;
                     }
                 }
                 /* Eq. friction_droplet: X with 1/(8 pi eta A_j), Y with 1/(8 pi);

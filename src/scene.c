@@ -57,6 +57,34 @@ static void fit_decay(const droplet_sim *s, const csv_table *series, scene_summa
     free(a);
 }
 
+/* Rate k of theta(t) - theta_final ~ exp(-k t): fit over the samples whose
+ * deviation lies between 30 % and 3 % of the largest one (past the start-up,
+ * above the noise of the final approach). */
+static double fit_relaxation(const csv_table *series)
+{
+    size_t n = series->nrow;
+    if (n < 5)
+        return NAN;
+    double fin = csv_table_get(series, n - 1, 6), dmax = 0;
+    for (size_t r = 0; r < n; r++)
+        dmax = fmax(dmax, fabs(csv_table_get(series, r, 6) - fin));
+    double *t = malloc(sizeof(double) * n), *a = malloc(sizeof(double) * n);
+    size_t k = 0;
+    if (t && a)
+        for (size_t r = 0; r < n; r++) {
+            double d = fabs(csv_table_get(series, r, 6) - fin);
+            if (d < 0.3 * dmax && d > 0.03 * dmax) {
+                t[k] = csv_table_get(series, r, 0);
+                a[k] = d;
+                k++;
+            }
+        }
+    double rate = k >= 3 ? fit_exponential_rate((int)k, t, a, NULL) : NAN;
+    free(t);
+    free(a);
+    return rate;
+}
+
 void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary *out)
 {
     memset(out, 0, sizeof *out);
@@ -73,10 +101,12 @@ void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary 
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
     out->decay_rate = out->decay_rate_theory = out->decay_rel_error = nan;
+    out->relax_rate = nan;
     if (s->substrate == SUBSTRATE_NONE) {
         fit_decay(s, series, out);
         return;
     }
+    out->relax_rate = fit_relaxation(series);
     metrics_opts o;
     metrics_opts_default(&o);
     o.n_lens = s->p->n_lens;
@@ -131,6 +161,8 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "energy", sum->energy);
     out_json_num(&j, "max_energy_increase", sum->max_energy_increase);
     out_json_num(&j, "min_angle_deg", sum->min_angle_deg);
+    if (p->protocol != PROTO_FREE_DROP)
+        out_json_num(&j, "relax_rate", sum->relax_rate);
     if (p->protocol == PROTO_FREE_DROP) {
         out_json_num(&j, "decay_rate", sum->decay_rate);
         out_json_num(&j, "decay_rate_theory", sum->decay_rate_theory);
@@ -158,6 +190,7 @@ void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
                 sum->theta_l_deg, sum->theta_u_deg, sum->theta_macro_deg, sum->theta_micro_deg);
         fprintf(fp, "  aspect ratio %.5f  dtheta_rel %.5f  focal length %.5g\n", sum->aspect_ratio,
                 sum->dtheta_rel, sum->focal_length);
+        fprintf(fp, "  contact-angle relaxation rate %.4g per tau0\n", sum->relax_rate);
     }
     fprintf(fp, "  volume rel. error %.3g  energy %.8g  min angle %.2f deg\n",
             sum->volume_rel_error, sum->energy, sum->min_angle_deg);

@@ -77,7 +77,7 @@ int main(void)
         decay_result r[3];
         int ok = 1;
         for (int k = 0; k < nlev; k++)
-            ok = ok && run_decay(meshes[k], l, 0.05, &r[k]) == 0;
+            ok = ok && run_decay(meshes[k], l, 0.01, &r[k]) == 0;
         if (!ok) {
             check(0, "free_drop_decay", "could not run l=%d", l);
             continue;
