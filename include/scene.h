@@ -19,7 +19,8 @@ typedef struct scene_summary {
     /* substrate: rate of the exponential approach of the mean contact angle */
     double relax_rate;
     /* free drop */
-    double decay_rate, decay_rate_theory, decay_rel_error;
+    double decay_rate, decay_rate_theory, decay_rel_error; /* linear response */
+    double decay_rate_series; /* fit of the amplitude time series */
 } scene_summary;
 
 /* Length-weighted mean contact angle (degrees) of a droplet on a substrate. */

@@ -14,7 +14,7 @@
  * relaxation rate ~ 1e6..1e7 / tau0, while the droplet steps at 1e-4..1e-3;
  * the paper states that the sheet relaxes much faster than the droplet.  So
  * instead of stepping the stiff sheet explicitly, sheet_relax() minimises the
- * sheet energy (Newton, banded Cholesky, energy line search) every droplet
+ * sheet energy (Newton, sparse Cholesky, energy line search) every droplet
  * step, warm-started from the previous state.
  *
  * Conventions: positions double x[3*nv] (vertex v at x[3v..3v+2]); forces
@@ -46,14 +46,43 @@ enum sheet_grips { SHEET_GRIPS_CLAMPED = 1, SHEET_GRIPS_SLIDING };
  * carries two). */
 enum sheet_side { SIDE_XMIN = 1, SIDE_XMAX = 2, SIDE_YMIN = 4, SIDE_YMAX = 8 };
 
-/* Work space of the Newton solver (src/sheet_relax.c): the band of the
- * Hessian in reverse Cuthill-McKee vertex order. */
+/* Sparse Cholesky factor in 3x3 blocks, one block per pair of vertices
+ * (src/sheet_chol.c): nested-dissection order, left-looking factorisation. */
+typedef struct sheet_chol {
+    int nb;            /* block rows (vertices) */
+    int nnz;           /* off-diagonal blocks of L */
+    int *order;        /* nb: elimination position of each vertex */
+    int *colptr;       /* nb+1: off-diagonal blocks of column j of L ... */
+    int *rowidx;       /* ... and their rows, ascending */
+    double *L;         /* 9 nnz: blocks L(row, col), row-major */
+    double *D;         /* 9 nb: diagonal blocks (matrix, then factor) */
+    int *link, *next, *ptr, *map; /* factorisation work */
+    double *y;         /* 3 nb: solve work */
+} sheet_chol;
+
+/* Order and analyse the symmetric block pattern given by the vertex graph
+ * (CSR adj_start/adj, must include every pair an element couples) using
+ * the planar positions x (3 nv) for the bisection.  Returns 0 or -1 (out of
+ * memory). */
+int sheet_chol_init(sheet_chol *ch, int nv, const int *adj_start, const int *adj,
+                    const double *x);
+void sheet_chol_free(sheet_chol *ch);
+void sheet_chol_zero(sheet_chol *ch);
+/* Add the 3x3 block (rows: components of vertex a, columns: of b); pass
+ * every ordered pair (a, b), the upper triangle is dropped. */
+void sheet_chol_add(sheet_chol *ch, int a, int b, const double *blk);
+/* The diagonal block of vertex v (before factorisation: the matrix). */
+double *sheet_chol_diag(sheet_chol *ch, int v);
+/* In place; 0, or -1 if the matrix is not positive definite. */
+int sheet_chol_factor(sheet_chol *ch);
+/* b (3 nv, vertex numbering) <- A^-1 b with the factor. */
+void sheet_chol_solve(sheet_chol *ch, double *b);
+
+/* Work space of the Newton solver (src/sheet_relax.c). */
 typedef struct sheet_relax_work {
-    int n;             /* 3 nv unknowns */
-    int kd;            /* half bandwidth of the Hessian in unknowns */
-    int *order;        /* nv: band position of each vertex (RCM) */
-    double *ab;        /* (kd+1) n: LAPACK upper band storage */
-    double *rhs;       /* 3 nv: right-hand side, then solution, band order */
+    sheet_chol chol;   /* factor of the Newton matrix */
+    int *adj_start;    /* nv+1: vertex graph of the matrix (edges and the */
+    int *adj;          /*       opposite vertices of every bending hinge) */
     double *step;      /* 3 nv: Newton step */
     double *x_try;     /* 3 nv: trial positions of the line search */
     double *f_try;     /* 3 nv: forces there */
@@ -182,11 +211,21 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
                 const sheet_relax_opts *opts, sheet_relax_stats *stats, ds_err *err);
 
 /* Hv = H v with H the Newton matrix of sheet_relax at x, all components
- * (no mask): the exact Hessian of F_sh where every triangle is stretched
- * (tension model: where the sheet is flat) and the bending energy vanishes
- * to first order (flat sheet); elsewhere its positive semi-definite part
+ * (no mask).  Skalak model: the exact Hessian of F_sh on a flat sheet whose
+ * triangles are all stretched; tension model: exact for height variations
+ * v of a flat sheet.  Elsewhere a positive semi-definite approximation
  * (element-wise projection, Gauss-Newton bending). */
 void sheet_hessian_times(const sheet_sim *s, const double *x, const double *v, double *Hv);
+
+/* ---- module internals ---- */
+
+/* Every element matrix of the Newton matrix at x goes to sink: triangles
+ * (nvert 3, their corners) and, for the Skalak model, bending hinges
+ * (nvert 4, {i, j, k, l}); He is 3 nvert x 3 nvert row-major, components of
+ * verts[a] at rows 3a..3a+2 (src/sheet_hessian.c). */
+typedef void (*sheet_element_sink)(void *ctx, int nvert, const int *verts, const double *He);
+void sheet_newton_elements(const sheet_sim *s, const double *x, sheet_element_sink sink,
+                           void *ctx);
 
 /* Set up / free the solver's work space (called by sheet_sim_init/_free). */
 int sheet_relax_work_init(sheet_sim *s, ds_err *err);

@@ -3,9 +3,14 @@
 #ifndef DS_BLOCKING_H
 #define DS_BLOCKING_H
 
-/* Stokes assembly: targets per block (rows of X and Y kept hot in L1/L2). */
+/* Stokes assembly: targets per block.  The far pass is vectorised across
+ * them (16 = two AVX-512 or four AVX2 vectors of doubles); a thread owns the
+ * block's 3 x 16 rows of X and Y. */
 #define STOKES_TARGET_BLOCK 16
-/* Stokes assembly: panels (triangles) per block of the source loop. */
-#define STOKES_PANEL_BLOCK 256
+/* Stokes assembly: dual cells per chunk of the far pass.  A chunk's part of
+ * the block's rows is staged in a buffer of 2 * 9 * TARGET_BLOCK * CELL_BLOCK
+ * doubles (37 KB, L1) and then copied out row by row: storing each 3x3 block
+ * straight into 96 rows 29 KB apart was TLB-bound. */
+#define STOKES_CELL_BLOCK 16
 
 #endif

@@ -51,8 +51,7 @@ static void fit_decay(const droplet_sim *s, const csv_table *series, scene_summa
             }
         }
     out->decay_rate_theory = st;
-    out->decay_rate = k >= 3 ? fit_exponential_rate((int)k, t, a, NULL) : NAN;
-    out->decay_rel_error = out->decay_rate / st - 1.0;
+    out->decay_rate_series = k >= 3 ? fit_exponential_rate((int)k, t, a, NULL) : NAN;
     free(t);
     free(a);
 }
@@ -101,6 +100,7 @@ void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary 
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
     out->decay_rate = out->decay_rate_theory = out->decay_rel_error = nan;
+    out->decay_rate_series = nan;
     out->relax_rate = nan;
     if (s->substrate == SUBSTRATE_NONE) {
         fit_decay(s, series, out);
@@ -167,6 +167,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
         out_json_num(&j, "decay_rate", sum->decay_rate);
         out_json_num(&j, "decay_rate_theory", sum->decay_rate_theory);
         out_json_num(&j, "decay_rel_error", sum->decay_rel_error);
+        out_json_num(&j, "decay_rate_series", sum->decay_rate_series);
     }
     int rc = out_json_end(&j, err);
     if (rc == DS_OK)
@@ -181,8 +182,9 @@ void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
             params_protocol_name(p->protocol), sum->converged ? "converged" : "stopped at t_end",
             sum->steps, sum->t_final, sum->wall_s, sum->steps ? sum->wall_s / sum->steps : 0.0);
     if (p->protocol == PROTO_FREE_DROP) {
-        fprintf(fp, "  decay rate %.5g (theory %.5g, rel. error %+.4f)\n", sum->decay_rate,
-                sum->decay_rate_theory, sum->decay_rel_error);
+        fprintf(fp, "  decay rate %.5g (theory %.5g, rel. error %+.4f); fit of the series %.5g\n",
+                sum->decay_rate, sum->decay_rate_theory, sum->decay_rel_error,
+                sum->decay_rate_series);
     } else {
         fprintf(fp, "  h_l %.5f  h_u %.5f  h %.5f  contact radius %.5f\n", sum->h_l, sum->h_u,
                 sum->h, sum->contact_radius);

@@ -1,0 +1,310 @@
+/* sheet_relax.c -- quasi-static equilibrium of the sheet: Newton's method on
+ * the sheet free energy with an energy line search (see include/sheet.h and
+ * docs/model.md, "Sheet model and protocols").
+ *
+ * The Newton matrix (element matrices: sheet_hessian.c) is positive
+ * semi-definite by construction; prescribed and held components become
+ * identity rows.  It is factored by the block sparse Cholesky of
+ * sheet_chol.c; if that fails (a singular direction) a Levenberg shift is
+ * added.  A step is accepted by an Armijo test on F_sh - f_ext.x, so the
+ * energy never rises (beyond rounding, where energy differences are noise
+ * and a falling residual decides).  The last factor is kept: the next
+ * iteration, or the next call (the droplet's next step), first tries a
+ * chord step with it, which costs one solve instead of a factorisation and
+ * is kept only if it reduces the residual at least twofold. */
+#include "sheet.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct chol_ctx {
+    sheet_chol *ch;
+    const unsigned char *frozen;
+} chol_ctx;
+
+/* Add an element matrix to the factor's storage, without the rows and
+ * columns of frozen components. */
+static void chol_sink(void *ctx, int nvert, const int *verts, const double *He)
+{
+    chol_ctx *cc = ctx;
+    const int ne = 3 * nvert;
+    for (int a = 0; a < nvert; a++)
+        for (int b = 0; b < nvert; b++) {
+            double blk[9];
+            for (int c = 0; c < 3; c++)
+                for (int d = 0; d < 3; d++)
+                    blk[3 * c + d] = cc->frozen[3 * verts[a] + c] || cc->frozen[3 * verts[b] + d]
+                                         ? 0.0
+                                         : He[ne * (3 * a + c) + 3 * b + d];
+            sheet_chol_add(cc->ch, verts[a], verts[b], blk);
+        }
+}
+
+/* Newton matrix at x with the Levenberg shift mu on the diagonal; frozen
+ * components get identity rows.  Returns the largest diagonal entry. */
+static double assemble_newton_matrix(sheet_sim *s, const double *x, double mu)
+{
+    sheet_relax_work *w = &s->rw;
+    sheet_chol_zero(&w->chol);
+    chol_ctx ctx = {&w->chol, w->frozen};
+    sheet_newton_elements(s, x, chol_sink, &ctx);
+    double dmax = 0.0;
+    for (int v = 0; v < s->nv; v++) {
+        double *D = sheet_chol_diag(&w->chol, v);
+        for (int c = 0; c < 3; c++) {
+            D[4 * c] = w->frozen[3 * v + c] ? 1.0 : D[4 * c] + mu;
+            dmax = fmax(dmax, D[4 * c]);
+        }
+    }
+    return dmax;
+}
+
+/* ---- set-up: the vertex graph of the Newton matrix ---- */
+
+/* Neighbours of every vertex through a triangle or a bending hinge, CSR. */
+static int matrix_graph(const sheet_sim *s, int **start_out, int **adj_out)
+{
+    const int nv = s->nv, nh = s->model == SHEET_MODEL_SKALAK ? s->bh.nh : 0;
+    int *start = calloc((size_t)nv + 1, sizeof *start);
+    int *fill = calloc((size_t)nv, sizeof *fill);
+    int cap = 6 * s->nt + 2 * nh; /* pairs counted with repetition */
+    int *adj = malloc((size_t)cap * sizeof *adj);
+    if (!start || !fill || !adj) {
+        free(start), free(fill), free(adj);
+        return -1;
+    }
+    for (int pass = 0; pass < 2; pass++) { /* count, then fill */
+        for (int t = 0; t < s->nt; t++)
+            for (int a = 0; a < 3; a++) {
+                int u = s->m.tri[3 * t + a], v = s->m.tri[3 * t + (a + 1) % 3];
+                if (pass == 0) {
+                    start[u + 1]++, start[v + 1]++;
+                } else {
+                    adj[start[u] + fill[u]++] = v;
+                    adj[start[v] + fill[v]++] = u;
+                }
+            }
+        for (int h = 0; h < nh; h++) {
+            int k = s->bh.hinge[4 * h + 2], l = s->bh.hinge[4 * h + 3];
+            if (pass == 0) {
+                start[k + 1]++, start[l + 1]++;
+            } else {
+                adj[start[k] + fill[k]++] = l;
+                adj[start[l] + fill[l]++] = k;
+            }
+        }
+        if (pass == 0)
+            for (int v = 0; v < nv; v++)
+                start[v + 1] += start[v];
+    }
+    free(fill);
+    *start_out = start; /* duplicates are harmless to the ordering and analysis */
+    *adj_out = adj;
+    return 0;
+}
+
+void sheet_relax_work_free(sheet_relax_work *w)
+{
+    if (!w)
+        return;
+    sheet_chol_free(&w->chol);
+    free(w->adj_start);
+    free(w->adj);
+    free(w->step);
+    free(w->x_try);
+    free(w->f_try);
+    free(w->f);
+    free(w->frozen);
+    free(w->n_ref);
+    memset(w, 0, sizeof *w);
+}
+
+int sheet_relax_work_init(sheet_sim *s, ds_err *err)
+{
+    sheet_relax_work *w = &s->rw;
+    const size_t n3 = (size_t)3 * s->nv;
+    memset(w, 0, sizeof *w);
+    w->step = malloc(n3 * sizeof *w->step);
+    w->x_try = malloc(n3 * sizeof *w->x_try);
+    w->f_try = malloc(n3 * sizeof *w->f_try);
+    w->f = malloc(n3 * sizeof *w->f);
+    w->frozen = malloc(n3);
+    w->n_ref = malloc((size_t)3 * s->nt * sizeof *w->n_ref);
+    if (!w->step || !w->x_try || !w->f_try || !w->f || !w->frozen || !w->n_ref ||
+        matrix_graph(s, &w->adj_start, &w->adj) ||
+        sheet_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
+        sheet_relax_work_free(w);
+        return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
+    }
+    mesh_tri_normals(&s->m, s->x_ref, w->n_ref, NULL);
+    return DS_OK;
+}
+
+/* ---- Newton iteration ---- */
+
+sheet_relax_opts sheet_relax_opts_default(void)
+{
+    sheet_relax_opts o = {1e-8, 0.0, 100};
+    return o;
+}
+
+/* F_sh(x) - f_ext . x over the free components; f gets all sheet forces. */
+static double total_energy(sheet_sim *s, const double *x, const double *f_ext, double *f,
+                           double *E_sheet)
+{
+    double E;
+    sheet_energy_forces_all(s, x, f, &E);
+    *E_sheet = E;
+    if (f_ext)
+        for (int i = 0; i < 3 * s->nv; i++)
+            if (!s->rw.frozen[i])
+                E -= f_ext[i] * x[i];
+    return E;
+}
+
+/* Largest net force on a free component. */
+static double residual(const sheet_sim *s, const double *f, const double *f_ext)
+{
+    double r = 0.0;
+    for (int i = 0; i < 3 * s->nv; i++)
+        if (!s->rw.frozen[i])
+            r = fmax(r, fabs(f[i] + (f_ext ? f_ext[i] : 0.0)));
+    return r;
+}
+
+static double force_scale(const sheet_sim *s, const double *f, const double *f_ext)
+{
+    double sc = 0.0;
+    for (int i = 0; i < 3 * s->nv; i++)
+        sc = fmax(sc, fmax(fabs(f[i]), f_ext && !s->rw.frozen[i] ? fabs(f_ext[i]) : 0.0));
+    return sc;
+}
+
+/* Does any triangle turn over (by more than 90 degrees against its
+ * reference normal)?  The Skalak energy cannot see a mirrored triangle. */
+static int folded(const sheet_sim *s, const double *x)
+{
+    for (int t = 0; t < s->nt; t++) {
+        const int *v = s->m.tri + 3 * t;
+        const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        const double *nr = s->rw.n_ref + 3 * t;
+        if (!(N[0] * nr[0] + N[1] * nr[1] + N[2] * nr[2] > 0.0))
+            return 1;
+    }
+    return 0;
+}
+
+/* Solve H step = f + f_ext for the free components; Levenberg shifts if
+ * the factorisation fails.  Returns 0 or -1. */
+static int newton_step(sheet_sim *s, const double *f_ext, int *shifts)
+{
+    sheet_relax_work *w = &s->rw;
+    double mu = 0.0;
+    for (int attempt = 0; attempt < 8; attempt++) {
+        double dmax = assemble_newton_matrix(s, s->x, mu);
+        if (sheet_chol_factor(&w->chol) == 0) {
+            for (int i = 0; i < 3 * s->nv; i++)
+                w->step[i] = w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0);
+            sheet_chol_solve(&w->chol, w->step);
+            return 0;
+        }
+        mu = mu == 0.0 ? 1e-10 * dmax : 100.0 * mu;
+        (*shifts)++;
+    }
+    return -1;
+}
+
+/* Backtracking line search along w->step from s->x (energy E, residual r).
+ * On success s->x, w->f and *E are the accepted point's; returns 0 or -1. */
+static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_sheet, double r,
+                       sheet_relax_stats *st)
+{
+    sheet_relax_work *w = &s->rw;
+    const int n3 = 3 * s->nv;
+    double slope = 0.0;
+    for (int i = 0; i < n3; i++)
+        slope += w->step[i] * (w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0));
+    double alpha = 1.0;
+    for (int bt = 0; bt < 60; bt++, alpha *= 0.5) {
+        for (int i = 0; i < n3; i++)
+            w->x_try[i] = s->x[i] + alpha * w->step[i];
+        if (bt > 0)
+            st->backtracks++;
+        if (folded(s, w->x_try))
+            continue;
+        double Es, Et = total_energy(s, w->x_try, f_ext, w->f_try, &Es);
+        if (!isfinite(Et))
+            continue;
+        /* energies below this difference are rounding noise */
+        double noise = 1e-13 * (fabs(*E) + fabs(*E_sheet)) + 1e-300;
+        int armijo = Et <= *E - 1e-4 * alpha * slope;
+        int flat = fabs(Et - *E) <= noise && residual(s, w->f_try, f_ext) < r;
+        if (armijo || flat) {
+            st->max_energy_rise = fmax(st->max_energy_rise, Et - *E);
+            memcpy(s->x, w->x_try, (size_t)n3 * sizeof *s->x);
+            memcpy(w->f, w->f_try, (size_t)n3 * sizeof *w->f);
+            *E = Et;
+            *E_sheet = Es;
+            return 0;
+        }
+    }
+    return -1;
+}
+
+int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
+                const sheet_relax_opts *opts, sheet_relax_stats *stats, ds_err *err)
+{
+    double t0 = omp_get_wtime();
+    sheet_relax_opts o = opts ? *opts : sheet_relax_opts_default();
+    sheet_relax_stats st = {0};
+    st.max_energy_rise = -INFINITY;
+    sheet_relax_work *w = &s->rw;
+    for (int i = 0; i < 3 * s->nv; i++)
+        w->frozen[i] = s->fixed[i] || (hold && hold[i]);
+    double Es, E = total_energy(s, s->x, f_ext, w->f, &Es);
+    st.energy_start = E;
+    int rc = DS_OK;
+    for (;;) {
+        double r = residual(s, w->f, f_ext);
+        st.residual = r;
+        st.f_scale = force_scale(s, w->f, f_ext);
+        if (!isfinite(r)) {
+            rc = ds_fail(err, DS_ENUMERIC, "sheet_relax: non-finite forces");
+            break;
+        }
+        if (r <= fmax(o.atol, o.rtol * st.f_scale)) {
+            st.converged = 1;
+            break;
+        }
+        if (st.iterations >= o.max_iter) {
+            rc = ds_fail(err, DS_ENUMERIC,
+                         "sheet_relax: not converged after %d Newton steps (|f| = %.3g, "
+                         "tolerance %.3g)",
+                         st.iterations, r, fmax(o.atol, o.rtol * st.f_scale));
+            break;
+        }
+        if (newton_step(s, f_ext, &st.shifts) != 0) {
+            rc = ds_fail(err, DS_ENUMERIC, "sheet_relax: Newton matrix not factorisable");
+            break;
+        }
+        if (line_search(s, f_ext, &E, &Es, r, &st) != 0) {
+            rc = ds_fail(err, DS_ENUMERIC,
+                         "sheet_relax: line search found no lower energy (|f| = %.3g)", r);
+            break;
+        }
+        st.iterations++;
+    }
+    st.energy = E;
+    if (st.iterations == 0)
+        st.max_energy_rise = 0.0;
+    st.wall_s = omp_get_wtime() - t0;
+    if (stats)
+        *stats = st;
+    return rc;
+}
