@@ -41,4 +41,8 @@ void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
 int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FILE *fp,
                       ds_err *err);
 
+/* Azimuthal averages of T_rr and T_phiphi in 40 radial bins about the
+ * contact line's centre -> DIR/stress_profile.csv. */
+int scene_write_stress_profile(const droplet_sim *s, const char *dir, ds_err *err);
+
 #endif

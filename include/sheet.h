@@ -88,6 +88,8 @@ typedef struct sheet_relax_work {
     double *f_try;     /* 3 nv: forces there */
     double *f;         /* 3 nv: forces at the current point */
     unsigned char *frozen; /* 3 nv: prescribed or held */
+    int factor_valid;  /* chol holds a factor that may be reused ... */
+    unsigned char *frozen_factored; /* ... for this mask (3 nv) */
     double *n_ref;     /* 3 nt: reference triangle normals (fold check) */
 } sheet_relax_work;
 
@@ -181,11 +183,15 @@ typedef struct sheet_relax_opts {
     double rtol;       /* |f|_max < rtol f_scale, f_scale = max(|f_ext|_max,
                           largest internal force component incl. reactions) */
     double atol;       /* or |f|_max < atol */
-    int max_iter;      /* Newton iterations */
+    int max_iter;      /* Newton iterations (chord steps included) */
+    int reuse_factor;  /* try chord steps with the last factor first, also
+                          the previous call's (same mask); 0: plain Newton */
 } sheet_relax_opts;
 
 typedef struct sheet_relax_stats {
-    int iterations;        /* Newton steps taken */
+    int iterations;        /* steps taken (Newton and chord) */
+    int factorizations;    /* of the Newton matrix (shifted retries included) */
+    int chord_steps;       /* steps with a reused factor */
     int backtracks;        /* step halvings of the line search */
     int shifts;            /* Levenberg shifts needed for the factorisation */
     int converged;
@@ -198,7 +204,7 @@ typedef struct sheet_relax_stats {
     double wall_s;
 } sheet_relax_stats;
 
-/* rtol 1e-8, atol 0, max_iter 100. */
+/* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1. */
 sheet_relax_opts sheet_relax_opts_default(void);
 
 /* Bring the free components of s->x (not prescribed by s->fixed, not held
@@ -216,6 +222,12 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
  * v of a flat sheet.  Elsewhere a positive semi-definite approximation
  * (element-wise projection, Gauss-Newton bending). */
 void sheet_hessian_times(const sheet_sim *s, const double *x, const double *v, double *Hv);
+
+/* v <- H^-1 v on the free components (0 on prescribed and held ones), H
+ * the Newton matrix at s->x factored afresh (and kept for sheet_relax's
+ * chord steps): the linear quasi-static response of the sheet to extra
+ * forces v, for the coupling.  DS_OK or DS_ENUMERIC. */
+int sheet_newton_solve(sheet_sim *s, const unsigned char *hold, double *v, ds_err *err);
 
 /* ---- module internals ---- */
 

@@ -12,12 +12,14 @@
 
 #include "mesh.h"
 #include "droplet.h"
+#include "coupling.h"
 #include "metrics.h"
+#include "sheet.h"
 #include "params.h"
 #include "stokes_panel.h"
 #include "system.h"
 
-enum substrate_kind { SUBSTRATE_NONE = 0, SUBSTRATE_RIGID = 1 };
+enum substrate_kind { SUBSTRATE_NONE = 0, SUBSTRATE_RIGID = 1, SUBSTRATE_SHEET = 2 };
 
 typedef struct droplet_sim {
     const ds_params *p;
@@ -40,6 +42,15 @@ typedef struct droplet_sim {
     int jump_geometric;   /* 1: c_i = 1/2 (theta_i/2pi on the contact line), the paper's
                              choice; 0: c_i = -sum_j Y_ij, the rigid-mode identity (default) */
     int remesh_every;     /* tangential redistribution every so many steps (0: never) */
+    double *nbase;        /* 3nv: unit normal of the wetted base (into the substrate) */
+    /* elastic sheet (SUBSTRATE_SHEET): quasi-static, relaxed after every
+     * droplet step under the forces of the wetted base (docs/model.md) */
+    sheet_sim *sheet;     /* owned when non-NULL */
+    sheet_contact contact;
+    double *fsheet;       /* 3 nv_sheet: forces of the droplet on the sheet */
+    double sheet_energy;
+    double t_sheet;       /* accumulated seconds in the sheet relaxation */
+    int sheet_iterations; /* Newton iterations of the last relaxation */
     constraints cons;
     enhanced_system es;
     stokes_quad_opts qo;
@@ -49,7 +60,8 @@ typedef struct droplet_sim {
     long long n_eval;
 } droplet_sim;
 
-/* Take ownership of *m (moved in), copy x0 as initial positions. */
+/* Take ownership of *m (moved in), copy x0 as initial positions.  For
+ * SUBSTRATE_SHEET the sheet of p (mesh, model, protocol) is set up too. */
 int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate, ds_err *err);
 void droplet_sim_free(droplet_sim *s);
 

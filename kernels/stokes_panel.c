@@ -43,27 +43,36 @@ void stokes_quad_defaults(stokes_quad_opts *o)
     o->max_depth = 4;
 }
 
-/* Source points with folded weights: wo multiplies O(r_i - r) (it carries
- * w / (8 pi eta A_j)), wn = -6 w n / (8 pi) multiplies d_a d_b (d.n_) / r^5. */
+/* A view of source points stored as seven arrays (x, y, z, wo, wnx, wny, wnz)
+ * `stride` apart.  The weights carry the prefactors of Eq. friction_droplet:
+ * wo = w / (8 pi eta A_j) multiplies O(r_i - r) and wn = -6 w n / (8 pi)
+ * multiplies d_a d_b (d . wn) / r^5, with d = r - r_i. */
 typedef struct point_soa {
-    double *x, *y, *z, *wo, *wnx, *wny, *wnz;
+    const double *x, *y, *z, *wo, *wnx, *wny, *wnz;
 } point_soa;
 
-static int soa_alloc(point_soa *p, size_t n)
+static point_soa soa_view(const double *base, size_t stride, size_t first)
 {
-    double *b = malloc(7 * (n ? n : 1) * sizeof *b);
-    p->x = b, p->y = b + n, p->z = b + 2 * n, p->wo = b + 3 * n;
-    p->wnx = b + 4 * n, p->wny = b + 5 * n, p->wnz = b + 6 * n;
-    return b ? 0 : -1;
+    const double *p = base + first;
+    return (point_soa){p, p + stride, p + 2 * stride, p + 3 * stride,
+                       p + 4 * stride, p + 5 * stride, p + 6 * stride};
 }
 
-static void soa_free(point_soa *p) { free(p->x); }
-
-static void soa_set(const point_soa *p, size_t q, const double *r, double wo, const double *wn)
+static void soa_put(double *base, size_t stride, size_t q, const double *r, double wo,
+                    const double *wn)
 {
-    p->x[q] = r[0], p->y[q] = r[1], p->z[q] = r[2], p->wo[q] = wo;
-    p->wnx[q] = wn[0], p->wny[q] = wn[1], p->wnz[q] = wn[2];
+    double *p = base + q;
+    p[0] = r[0], p[stride] = r[1], p[2 * stride] = r[2], p[3 * stride] = wo;
+    p[4 * stride] = wn[0], p[5 * stride] = wn[1], p[6 * stride] = wn[2];
 }
+
+/* Points of the medium set of one corner: its two sub-triangles' medium rule,
+ * then its far rule with the weights negated, so that one sum replaces the
+ * far rule of the far pass by the medium rule. */
+#define MED_PER_CORNER (2 * QUAD_MEDIUM_POINTS + QUAD_FAR_POINTS)
+#define MED_FAR_OFFSET (2 * QUAD_MEDIUM_POINTS)
+/* Capacity of the per-thread buffer of the rules built on the fly. */
+#define BUF_POINTS 1024
 
 /* Everything the passes read, built once per call. */
 typedef struct assembly {
@@ -73,36 +82,41 @@ typedef struct assembly {
     stokes_quad_opts op;
     double gx[QUAD_GL_MAX], gw[QUAD_GL_MAX];
     int order;
-    double *cx, *cy, *cz;     /* triangle centroids (nt each) */
-    double *h;                /* triangle sizes (longest edge) */
-    double *nrm;              /* unit normals, 3 nt */
-    double *wcell;            /* 1/(8 pi eta A_j), nv */
-    int *vt_start, *vt_list;  /* vertex -> corners 3t+k at it, CSR in t order */
-    point_soa far;            /* cell j: [QUAD_FAR_POINTS vt_start[j], .. vt_start[j+1]) */
-    int *far_of_corner;       /* corner 3t+k -> its first far point */
-    point_soa med;            /* corner c: [MED_PER_CORNER c, .. + MED_PER_CORNER): the
-                                 medium rule, then the far rule with weights negated */
+    double *cx, *cy, *cz;    /* triangle centroids (nt each) */
+    double *h;               /* triangle sizes (longest edge) */
+    double *nrm;             /* unit normals, 3 nt */
+    double *wcell;           /* 1/(8 pi eta A_j), nv */
+    int *vt_start, *vt_list; /* vertex -> corners 3t+k at it, CSR in t order */
+    double *far;             /* far rule, cell j at [QUAD_FAR_POINTS vt_start[j], ..), stride nfar */
+    size_t nfar;
+    double *med;             /* corner c: a block of 7 MED_PER_CORNER at 7 MED_PER_CORNER c */
+    int *zorder;             /* targets in Z-curve order; blocks are runs of it */
 } assembly;
 
-#define MED_PER_CORNER (2 * QUAD_MEDIUM_POINTS + QUAD_FAR_POINTS)
-#define BUF_POINTS 1024
+static point_soa med_view(const assembly *as, int c, int first)
+{
+    return soa_view(as->med + 7 * MED_PER_CORNER * (size_t)c, MED_PER_CORNER, (size_t)first);
+}
 
-/* d = r - r_i summed over points [p0, p1) with sign s into acc (6 Oseen then
- * 6 stresslet components, xx xy xz yy yz zz).  The inner loop of the
- * correction pass: vectorised over the points. */
-static void sum_points(const double *ri, const point_soa *p, int p0, int p1, double s,
-                       double acc[12])
+/* Sum over n points of v of w O and wn-stresslet terms for target ri into
+ * acc (6 Oseen then 6 stresslet components, xx xy xz yy yz zz).  The inner
+ * loop of the correction pass, vectorised over the points. */
+static void sum_points(const double *ri, point_soa v, int n, double acc[12])
 {
     double o0 = 0, o1 = 0, o2 = 0, o3 = 0, o4 = 0, o5 = 0;
     double t0 = 0, t1 = 0, t2 = 0, t3 = 0, t4 = 0, t5 = 0;
     const double xi = ri[0], yi = ri[1], zi = ri[2];
+    /* local restrict pointers: read through v, gcc would gather lane by lane */
+    const double *restrict px = v.x, *restrict py = v.y, *restrict pz = v.z;
+    const double *restrict pw = v.wo, *restrict nx = v.wnx, *restrict ny = v.wny;
+    const double *restrict nz = v.wnz;
 #pragma omp simd reduction(+ : o0, o1, o2, o3, o4, o5, t0, t1, t2, t3, t4, t5)
-    for (int q = p0; q < p1; q++) {
-        double dx = p->x[q] - xi, dy = p->y[q] - yi, dz = p->z[q] - zi;
+    for (int q = 0; q < n; q++) {
+        double dx = px[q] - xi, dy = py[q] - yi, dz = pz[q] - zi;
         double r2 = dx * dx + dy * dy + dz * dz;
         double rinv = 1.0 / sqrt(r2), rinv2 = rinv * rinv;
-        double wo = s * p->wo[q] * rinv, wo3 = wo * rinv2;
-        double st = s * (dx * p->wnx[q] + dy * p->wny[q] + dz * p->wnz[q]) * rinv2 * rinv2 * rinv;
+        double wo = pw[q] * rinv, wo3 = wo * rinv2;
+        double st = (dx * nx[q] + dy * ny[q] + dz * nz[q]) * rinv2 * rinv2 * rinv;
         double xx = dx * dx, xy = dx * dy, xz = dx * dz, yy = dy * dy, yz = dy * dz, zz = dz * dz;
         o0 += wo + wo3 * xx, o1 += wo3 * xy, o2 += wo3 * xz;
         o3 += wo + wo3 * yy, o4 += wo3 * yz, o5 += wo + wo3 * zz;
@@ -112,17 +126,17 @@ static void sum_points(const double *ri, const point_soa *p, int p0, int p1, dou
     acc[6] += t0, acc[7] += t1, acc[8] += t2, acc[9] += t3, acc[10] += t4, acc[11] += t5;
 }
 
-/* The far pass for one cell: far points [p0, p1) against the block's targets
+/* The far pass for one cell: its n far points against the block's targets
  * (tx, ty, tz), vectorised across the targets; acc[m][b] as in sum_points. */
-static void far_cell(const point_soa *p, int p0, int p1, const double *tx, const double *ty,
-                     const double *tz, double acc[12][STOKES_TARGET_BLOCK])
+static void far_cell(point_soa v, int n, const double *tx, const double *ty, const double *tz,
+                     double acc[12][STOKES_TARGET_BLOCK])
 {
     for (int m = 0; m < 12; m++)
         for (int b = 0; b < STOKES_TARGET_BLOCK; b++)
             acc[m][b] = 0.0;
-    for (int q = p0; q < p1; q++) {
-        const double x0 = p->x[q], y0 = p->y[q], z0 = p->z[q], w = p->wo[q];
-        const double nx = p->wnx[q], ny = p->wny[q], nz = p->wnz[q];
+    for (int q = 0; q < n; q++) {
+        const double x0 = v.x[q], y0 = v.y[q], z0 = v.z[q], w = v.wo[q];
+        const double nx = v.wnx[q], ny = v.wny[q], nz = v.wnz[q];
 #pragma omp simd
         for (int b = 0; b < STOKES_TARGET_BLOCK; b++) {
             double dx = x0 - tx[b], dy = y0 - ty[b], dz = z0 - tz[b];
@@ -140,23 +154,6 @@ static void far_cell(const point_soa *p, int p0, int p1, const double *tx, const
 }
 
 static const int sym_a[6] = {0, 0, 0, 1, 1, 2}, sym_b[6] = {0, 1, 2, 1, 2, 2};
-
-/* Add the 3x3 blocks X_ij, Y_ij from acc. */
-static void add_blocks(double *X, double *Y, size_t N, int i, int j, const double acc[12])
-{
-    for (int m = 0; m < 6; m++) {
-        int a = sym_a[m], b = sym_b[m];
-        size_t ab = (3 * (size_t)i + a) * N + 3 * (size_t)j + b;
-        size_t ba = (3 * (size_t)i + b) * N + 3 * (size_t)j + a;
-        X[ab] += acc[m];
-        Y[ab] += acc[6 + m];
-        if (a != b) {
-            X[ba] += acc[m];
-            Y[ba] += acc[6 + m];
-        }
-    }
-}
-
 
 /* ---- geometry, written exactly as in the reference twin so that both take
  * the same subdivision decisions ---- */
@@ -193,19 +190,70 @@ static void tri_vertices(const assembly *as, int t, double T[3][3])
         memcpy(T[k], as->x + 3 * as->tri[3 * t + k], sizeof T[k]);
 }
 
-/* ---- per-thread point buffer for the rules built on the fly ---- */
+/* ---- per-thread scratch ----
+ * The correction pass does not touch X and Y: it adds the block's
+ * corrections into corr, one slot of 12 x TARGET_BLOCK numbers per cell j it
+ * touches, and the far pass adds them while the rows are staged.  (Adding
+ * them into X and Y directly missed the cache on every 3x3 block.) */
 
 typedef struct scratch {
-    point_soa buf;
+    double *buf; /* 7 x BUF_POINTS: points of the near and incident rules */
     int nbuf;
     long long evals;
     double acc[12];
-    int *cand; /* candidate triangles of the current block */
+    int *cand;     /* candidate triangles of the current block */
+    int *slot;     /* cell j -> its slot in corr, or -1 */
+    int *touched;  /* cells with a slot */
+    int *lane;     /* vertex -> its lane in the current block, or -1 */
+    int ntouched;
+    double *corr;  /* slot k: 12 x STOKES_TARGET_BLOCK at 12 TB k */
 } scratch;
+
+static int scratch_init(scratch *s, int nv, int nt)
+{
+    memset(s, 0, sizeof *s);
+    s->buf = malloc(7 * BUF_POINTS * sizeof *s->buf);
+    s->cand = malloc((size_t)(nt > 0 ? nt : 1) * sizeof *s->cand);
+    s->slot = malloc((size_t)(nv > 0 ? nv : 1) * sizeof *s->slot);
+    s->touched = malloc((size_t)(nv > 0 ? nv : 1) * sizeof *s->touched);
+    s->lane = malloc((size_t)(nv > 0 ? nv : 1) * sizeof *s->lane);
+    s->corr = malloc(12 * STOKES_TARGET_BLOCK * (size_t)(nv > 0 ? nv : 1) * sizeof *s->corr);
+    if (!s->buf || !s->cand || !s->slot || !s->touched || !s->lane || !s->corr)
+        return -1;
+    for (int j = 0; j < nv; j++)
+        s->slot[j] = s->lane[j] = -1;
+    return 0;
+}
+
+static void scratch_free(scratch *s)
+{
+    free(s->buf), free(s->cand), free(s->slot), free(s->touched), free(s->lane), free(s->corr);
+}
+
+static void corr_add(scratch *s, int j, int b, const double acc[12])
+{
+    int k = s->slot[j];
+    if (k < 0) {
+        k = s->slot[j] = s->ntouched;
+        s->touched[s->ntouched++] = j;
+        memset(s->corr + 12 * STOKES_TARGET_BLOCK * (size_t)k, 0,
+               12 * STOKES_TARGET_BLOCK * sizeof *s->corr);
+    }
+    double *c = s->corr + 12 * STOKES_TARGET_BLOCK * (size_t)k;
+    for (int m = 0; m < 12; m++)
+        c[m * STOKES_TARGET_BLOCK + b] += acc[m];
+}
+
+static void corr_reset(scratch *s)
+{
+    for (int k = 0; k < s->ntouched; k++)
+        s->slot[s->touched[k]] = -1;
+    s->ntouched = 0;
+}
 
 static void buf_flush(scratch *s, const double *ri)
 {
-    sum_points(ri, &s->buf, 0, s->nbuf, 1.0, s->acc);
+    sum_points(ri, soa_view(s->buf, BUF_POINTS, 0), s->nbuf, s->acc);
     s->evals += s->nbuf;
     s->nbuf = 0;
 }
@@ -214,7 +262,7 @@ static void buf_push(scratch *s, const double *ri, const double *r, double wo, c
 {
     if (s->nbuf == BUF_POINTS)
         buf_flush(s, ri);
-    soa_set(&s->buf, (size_t)s->nbuf++, r, wo, wn);
+    soa_put(s->buf, BUF_POINTS, (size_t)s->nbuf++, r, wo, wn);
 }
 
 /* Near panels (as near_on of the twin): split while the target is within
@@ -285,46 +333,52 @@ static void incident_points(scratch *s, const assembly *as, const double *P, con
 static void assembly_free(assembly *as)
 {
     free(as->cx), free(as->h), free(as->nrm), free(as->wcell);
-    free(as->vt_start), free(as->vt_list), free(as->far_of_corner);
-    soa_free(&as->far), soa_free(&as->med);
+    free(as->vt_start), free(as->vt_list), free(as->far), free(as->med), free(as->zorder);
 }
 
-static int assembly_init(assembly *as, int nv, const double *x, int nt, const int *tri,
-                         double eta, const stokes_quad_opts *o)
+static int cmp_u64(const void *a, const void *b)
 {
-    memset(as, 0, sizeof *as);
-    as->nv = nv, as->nt = nt, as->x = x, as->tri = tri;
-    if (o)
-        as->op = *o;
-    else
-        stokes_quad_defaults(&as->op);
-    int order = as->op.duffy_order;
-    as->order = order < 1 ? 1 : order > QUAD_GL_MAX ? QUAD_GL_MAX : order;
-    gauss_legendre01(as->order, as->gx, as->gw);
+    unsigned long long p = *(const unsigned long long *)a, q = *(const unsigned long long *)b;
+    return (p > q) - (p < q);
+}
 
-    size_t ncorner = 3 * (size_t)nt;
-    as->cx = malloc(3 * (size_t)nt * sizeof *as->cx);
-    as->h = malloc((size_t)nt * sizeof *as->h);
-    as->nrm = malloc(3 * (size_t)nt * sizeof *as->nrm);
-    as->wcell = calloc((size_t)nv, sizeof *as->wcell);
-    as->vt_start = calloc((size_t)nv + 1, sizeof *as->vt_start);
-    as->vt_list = malloc(ncorner * sizeof *as->vt_list);
-    as->far_of_corner = malloc(ncorner * sizeof *as->far_of_corner);
-    int bad = soa_alloc(&as->far, QUAD_FAR_POINTS * ncorner);
-    bad |= soa_alloc(&as->med, MED_PER_CORNER * ncorner);
-    if (bad || !as->cx || !as->h || !as->nrm || !as->wcell || !as->vt_start || !as->vt_list ||
-        !as->far_of_corner) {
-        assembly_free(as);
+/* Targets in Z-curve (Morton) order of their positions, 10 bits per axis:
+ * a block of consecutive targets is then compact, so few triangles are
+ * candidates for its correction pass.  Mesh files give no such order. */
+static int z_order(int nv, const double *x, int *order)
+{
+    unsigned long long *key = malloc((size_t)nv * sizeof *key);
+    if (!key)
         return -1;
+    double lo[3] = {x[0], x[1], x[2]}, hi[3] = {x[0], x[1], x[2]};
+    for (int i = 0; i < nv; i++)
+        for (int d = 0; d < 3; d++) {
+            lo[d] = x[3 * i + d] < lo[d] ? x[3 * i + d] : lo[d];
+            hi[d] = x[3 * i + d] > hi[d] ? x[3 * i + d] : hi[d];
+        }
+    for (int i = 0; i < nv; i++) {
+        unsigned long long z = 0;
+        for (int d = 0; d < 3; d++) {
+            double u = hi[d] > lo[d] ? (x[3 * i + d] - lo[d]) / (hi[d] - lo[d]) : 0.0;
+            unsigned q = (unsigned)(u * 1023.0 + 0.5);
+            for (int bit = 0; bit < 10; bit++)
+                z |= (unsigned long long)((q >> bit) & 1u) << (3 * bit + d);
+        }
+        key[i] = z << 32 | (unsigned)i;
     }
-    as->cy = as->cx + nt, as->cz = as->cx + 2 * (size_t)nt;
+    qsort(key, (size_t)nv, sizeof *key, cmp_u64);
+    for (int i = 0; i < nv; i++)
+        order[i] = (int)(key[i] & 0xffffffffu);
+    free(key);
+    return 0;
+}
 
-    double *area_t = malloc((size_t)nt * sizeof *area_t);
-    if (!area_t) {
-        assembly_free(as);
-        return -1;
-    }
-    for (int t = 0; t < nt; t++) {
+/* Centroid, size, unit normal and area of each triangle; the cells' 1/(8 pi
+ * eta A_j) and the vertex -> corner CSR. */
+static void setup_geometry(assembly *as, double eta, double *area_t)
+{
+    const int *tri = as->tri;
+    for (int t = 0; t < as->nt; t++) {
         double T[3][3], e1[3], e2[3], n[3];
         tri_vertices(as, t, T);
         for (int d = 0; d < 3; d++) {
@@ -347,22 +401,41 @@ static int assembly_init(assembly *as, int nv, const double *x, int nt, const in
             as->vt_start[tri[3 * t + k] + 1]++;
         }
     }
-    for (int j = 0; j < nv; j++) {
+    for (int j = 0; j < as->nv; j++) {
         as->wcell[j] = 1.0 / (8.0 * QUAD_PI * eta * as->wcell[j]); /* Eq. friction_droplet */
         as->vt_start[j + 1] += as->vt_start[j];
     }
-    for (int c = 0; c < 3 * nt; c++) {
-        int j = tri[c];
-        as->vt_list[as->vt_start[j]++] = c; /* corners at j in t order */
-    }
-    for (int j = nv; j > 0; j--)
+    for (int c = 0; c < 3 * as->nt; c++)
+        as->vt_list[as->vt_start[tri[c]]++] = c; /* corners at each vertex in t order */
+    for (int j = as->nv; j > 0; j--)
         as->vt_start[j] = as->vt_start[j - 1];
     as->vt_start[0] = 0;
+}
 
-    /* medium rule per corner: its two sub-triangles */
-    const tri_rule med = tri_rule_get(QUAD_MEDIUM_POINTS);
+/* The far rule of every corner, cell by cell, and the medium sets. */
+static void setup_rules(assembly *as, const double *area_t)
+{
+    const int *tri = as->tri;
     const double cy = -6.0 / (8.0 * QUAD_PI);
-    for (int c = 0; c < 3 * nt; c++) {
+    const quad_rule far = quad_rule_get(QUAD_FAR_POINTS);
+    for (int p = 0; p < 3 * as->nt; p++) {
+        int c = as->vt_list[p], t = c / 3, k = c % 3, j = tri[c];
+        const double *a = as->x + 3 * tri[3 * t + k], *b = as->x + 3 * tri[3 * t + (k + 1) % 3];
+        const double *e = as->x + 3 * tri[3 * t + (k + 2) % 3];
+        for (int q = 0; q < far.n; q++) {
+            double r[3], aw = area_t[t] / 3.0 * far.w[q], wn[3], wneg[3];
+            for (int d = 0; d < 3; d++) {
+                r[d] = a[d] + far.xi[q] * (b[d] - a[d]) + far.eta[q] * (e[d] - a[d]);
+                wn[d] = aw * cy * as->nrm[3 * t + d];
+                wneg[d] = -wn[d];
+            }
+            soa_put(as->far, as->nfar, QUAD_FAR_POINTS * (size_t)p + q, r, aw * as->wcell[j], wn);
+            soa_put(as->med + 7 * MED_PER_CORNER * (size_t)c, MED_PER_CORNER,
+                    MED_FAR_OFFSET + (size_t)q, r, -aw * as->wcell[j], wneg);
+        }
+    }
+    const tri_rule med = tri_rule_get(QUAD_MEDIUM_POINTS);
+    for (int c = 0; c < 3 * as->nt; c++) {
         int t = c / 3, k = c % 3;
         double T[3][3], wn[3];
         tri_vertices(as, t, T);
@@ -377,84 +450,64 @@ static int assembly_init(assembly *as, int nv, const double *x, int nt, const in
                 for (int d = 0; d < 3; d++)
                     r[d] = med.bary[q][0] * S[0][d] + med.bary[q][1] * S[1][d] + med.bary[q][2] * S[2][d];
                 double w3[3] = {aw * wn[0], aw * wn[1], aw * wn[2]};
-                soa_set(&as->med, MED_PER_CORNER * (size_t)c + s * med.n + q, r, aw * as->wcell[tri[c]], w3);
+                soa_put(as->med + 7 * MED_PER_CORNER * (size_t)c, MED_PER_CORNER,
+                        (size_t)(s * med.n + q), r, aw * as->wcell[tri[c]], w3);
             }
         }
     }
-    /* far rule per corner, stored cell by cell */
-    const quad_rule far = quad_rule_get(QUAD_FAR_POINTS);
-    for (int p = 0; p < 3 * nt; p++) {
-        int c = as->vt_list[p], t = c / 3, k = c % 3, j = tri[c];
-        const double *a = x + 3 * tri[3 * t + k], *b = x + 3 * tri[3 * t + (k + 1) % 3];
-        const double *e = x + 3 * tri[3 * t + (k + 2) % 3];
-        as->far_of_corner[c] = QUAD_FAR_POINTS * p;
-        for (int q = 0; q < far.n; q++) {
-            double r[3], aw = area_t[t] / 3.0 * far.w[q], w3[3];
-            for (int d = 0; d < 3; d++) {
-                r[d] = a[d] + far.xi[q] * (b[d] - a[d]) + far.eta[q] * (e[d] - a[d]);
-                w3[d] = aw * cy * as->nrm[3 * t + d];
-            }
-            soa_set(&as->far, QUAD_FAR_POINTS * (size_t)p + q, r, aw * as->wcell[j], w3);
-        }
+}
+
+static int assembly_init(assembly *as, int nv, const double *x, int nt, const int *tri,
+                         double eta, const stokes_quad_opts *o)
+{
+    memset(as, 0, sizeof *as);
+    as->nv = nv, as->nt = nt, as->x = x, as->tri = tri;
+    if (o)
+        as->op = *o;
+    else
+        stokes_quad_defaults(&as->op);
+    int order = as->op.duffy_order;
+    as->order = order < 1 ? 1 : order > QUAD_GL_MAX ? QUAD_GL_MAX : order;
+    gauss_legendre01(as->order, as->gx, as->gw);
+
+    size_t ncorner = 3 * (size_t)nt;
+    as->nfar = QUAD_FAR_POINTS * ncorner;
+    as->cx = malloc(3 * (size_t)nt * sizeof *as->cx);
+    as->h = malloc((size_t)nt * sizeof *as->h);
+    as->nrm = malloc(3 * (size_t)nt * sizeof *as->nrm);
+    as->wcell = calloc((size_t)nv, sizeof *as->wcell);
+    as->vt_start = calloc((size_t)nv + 1, sizeof *as->vt_start);
+    as->vt_list = malloc(ncorner * sizeof *as->vt_list);
+    as->far = malloc(7 * as->nfar * sizeof *as->far);
+    as->med = malloc(7 * MED_PER_CORNER * ncorner * sizeof *as->med);
+    as->zorder = malloc((size_t)nv * sizeof *as->zorder);
+    double *area_t = malloc((size_t)nt * sizeof *area_t);
+    if (!as->zorder || z_order(nv, x, as->zorder) || !as->cx || !as->h || !as->nrm || !as->wcell || !as->vt_start || !as->vt_list ||
+        !as->far || !as->med || !area_t) {
+        free(area_t);
+        assembly_free(as);
+        return -1;
     }
-    /* ... and appended, negated, to the medium sets: a medium corner's
-     * correction is one loop */
-    for (int c = 0; c < 3 * nt; c++)
-        for (int q = 0; q < QUAD_FAR_POINTS; q++) {
-            size_t f = (size_t)as->far_of_corner[c] + q;
-            double r[3] = {as->far.x[f], as->far.y[f], as->far.z[f]};
-            double w3[3] = {-as->far.wnx[f], -as->far.wny[f], -as->far.wnz[f]};
-            soa_set(&as->med, MED_PER_CORNER * (size_t)c + 2 * QUAD_MEDIUM_POINTS + q, r,
-                    -as->far.wo[f], w3);
-        }
+    as->cy = as->cx + nt, as->cz = as->cx + 2 * (size_t)nt;
+    setup_geometry(as, eta, area_t);
+    setup_rules(as, area_t);
     free(area_t);
     return 0;
 }
 
 /* ---- the two passes over one block of targets ---- */
 
-static void far_pass(const assembly *as, int i0, int nb, double *X, double *Y)
-{
-    enum { TB = STOKES_TARGET_BLOCK, CB = STOKES_CELL_BLOCK };
-    double tx[TB], ty[TB], tz[TB], acc[12][TB];
-    double sx[3 * TB][3 * CB], sy[3 * TB][3 * CB]; /* the chunk's part of the rows */
-    size_t N = 3 * (size_t)as->nv;
-    for (int b = 0; b < TB; b++) {
-        const double *r = as->x + 3 * (i0 + (b < nb ? b : nb - 1)); /* pad with a real target */
-        tx[b] = r[0], ty[b] = r[1], tz[b] = r[2];
-    }
-    for (int j0 = 0; j0 < as->nv; j0 += CB) {
-        int nc = as->nv - j0 < CB ? as->nv - j0 : CB;
-        for (int jj = 0; jj < nc; jj++) {
-            int j = j0 + jj;
-            far_cell(&as->far, QUAD_FAR_POINTS * as->vt_start[j], QUAD_FAR_POINTS * as->vt_start[j + 1],
-                     tx, ty, tz, acc);
-            for (int b = 0; b < nb; b++)
-                for (int m = 0; m < 6; m++) {
-                    int ra = 3 * b + sym_a[m], rb = 3 * b + sym_b[m];
-                    int ca = 3 * jj + sym_a[m], cb = 3 * jj + sym_b[m];
-                    sx[ra][cb] = sx[rb][ca] = acc[m][b];
-                    sy[ra][cb] = sy[rb][ca] = acc[6 + m][b];
-                }
-        }
-        for (int r = 0; r < 3 * nb; r++) {
-            memcpy(X + (3 * (size_t)i0 + r) * N + 3 * (size_t)j0, sx[r], 3 * nc * sizeof(double));
-            memcpy(Y + (3 * (size_t)i0 + r) * N + 3 * (size_t)j0, sy[r], 3 * nc * sizeof(double));
-        }
-    }
-}
-
 /* Triangles that may be closer than far_ratio sizes to some target of the
  * block: centroid within the block's bounding sphere plus far_ratio h (with a
- * margin, so the per-target test below is the one that decides). */
-static int block_candidates(const assembly *as, int i0, int nb, int *cand)
+ * margin, so that the per-target test is the one that decides). */
+static int block_candidates(const assembly *as, const int *tg, int nb, int *cand)
 {
     double c[3] = {0, 0, 0}, R2 = 0.0;
     for (int b = 0; b < nb; b++)
         for (int d = 0; d < 3; d++)
-            c[d] += as->x[3 * (i0 + b) + d] / nb;
+            c[d] += as->x[3 * tg[b] + d] / nb;
     for (int b = 0; b < nb; b++) {
-        const double *r = as->x + 3 * (i0 + b);
+        const double *r = as->x + 3 * tg[b];
         double d2 = (r[0] - c[0]) * (r[0] - c[0]) + (r[1] - c[1]) * (r[1] - c[1]) +
                     (r[2] - c[2]) * (r[2] - c[2]);
         R2 = d2 > R2 ? d2 : R2;
@@ -470,48 +523,44 @@ static int block_candidates(const assembly *as, int i0, int nb, int *cand)
     return n;
 }
 
-/* Replace the far rule of corner c by the rule of its tier, for target i. */
-static void correct_corner(const assembly *as, scratch *s, int i, int c, int tier, double *X,
-                           double *Y)
+/* The rule of its tier minus the far rule, for corner c and target i (lane b). */
+static void correct_corner(const assembly *as, scratch *s, int i, int b, int c, int tier)
 {
     int t = c / 3, k = c % 3, j = as->tri[c];
     const double *ri = as->x + 3 * i, *n = as->nrm + 3 * t;
     memset(s->acc, 0, sizeof s->acc);
     if (tier == QUAD_MEDIUM) {
-        sum_points(ri, &as->med, MED_PER_CORNER * c, MED_PER_CORNER * (c + 1), 1.0, s->acc);
+        sum_points(ri, med_view(as, c, 0), MED_PER_CORNER, s->acc);
         s->evals += MED_PER_CORNER;
     } else {
-        /* the far rule is taken out first (as in the medium sets) */
-        int f0 = as->far_of_corner[c];
-        sum_points(ri, &as->far, f0, f0 + QUAD_FAR_POINTS, -1.0, s->acc);
+        sum_points(ri, med_view(as, c, MED_FAR_OFFSET), QUAD_FAR_POINTS, s->acc);
         s->evals += QUAD_FAR_POINTS;
-        double T[3][3], S[3][3];
-        double wn[3] = {-6.0 / (8.0 * QUAD_PI) * n[0], -6.0 / (8.0 * QUAD_PI) * n[1],
-                        -6.0 / (8.0 * QUAD_PI) * n[2]};
+        double T[3][3], S[3][3], wn[3];
+        for (int d = 0; d < 3; d++)
+            wn[d] = -6.0 / (8.0 * QUAD_PI) * n[d];
         tri_vertices(as, t, T);
-        double h = as->h[t];
         for (int sub = 0; sub < 2; sub++) {
             dual_subtriangle(T[0], T[1], T[2], k, sub, S);
             if (tier == QUAD_INCIDENT)
-                incident_points(s, as, ri, S, n, h, as->wcell[j]);
+                incident_points(s, as, ri, S, n, as->h[t], as->wcell[j]);
             else
                 near_points(s, as, ri, S, 0, as->wcell[j], wn);
         }
         buf_flush(s, ri);
     }
-    add_blocks(X, Y, 3 * (size_t)as->nv, i, j, s->acc);
+    corr_add(s, j, b, s->acc);
 }
 
-static void correction_pass(const assembly *as, int i0, int nb, double *X, double *Y, scratch *s)
+static void correction_pass(const assembly *as, const int *tg, int nb, scratch *s)
 {
-    int ncand = block_candidates(as, i0, nb, s->cand);
-    size_t N = 3 * (size_t)as->nv;
-    for (int i = i0; i < i0 + nb; i++) {
+    int ncand = block_candidates(as, tg, nb, s->cand);
+    for (int b = 0; b < nb; b++) {
+        int i = tg[b];
         const double *ri = as->x + 3 * i;
         for (int p = as->vt_start[i]; p < as->vt_start[i + 1]; p++) {
             int t = as->vt_list[p] / 3;
             for (int k = 0; k < 3; k++)
-                correct_corner(as, s, i, 3 * t + k, QUAD_INCIDENT, X, Y);
+                correct_corner(as, s, i, b, 3 * t + k, QUAD_INCIDENT);
         }
         for (int q = 0; q < ncand; q++) {
             int t = s->cand[q];
@@ -524,12 +573,53 @@ static void correction_pass(const assembly *as, int i0, int nb, double *X, doubl
             if (tier == QUAD_FAR)
                 continue;
             for (int k = 0; k < 3; k++)
-                correct_corner(as, s, i, 3 * t + k, tier, X, Y);
+                correct_corner(as, s, i, b, 3 * t + k, tier);
         }
-        /* Cell i is made of triangles incident to i only: Y_ii is exactly 0. */
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                Y[(3 * (size_t)i + a) * N + 3 * (size_t)i + b] = 0.0;
+    }
+}
+
+/* Far rule for all cells plus the block's corrections, staged by chunks of
+ * cells and copied into the block's rows. */
+static void far_pass(const assembly *as, const int *tg, int nb, const scratch *s, double *X,
+                     double *Y)
+{
+    enum { TB = STOKES_TARGET_BLOCK, CB = STOKES_CELL_BLOCK };
+    double tx[TB], ty[TB], tz[TB], acc[12][TB];
+    double sx[3 * TB][3 * CB], sy[3 * TB][3 * CB];
+    size_t N = 3 * (size_t)as->nv;
+    for (int b = 0; b < TB; b++) {
+        const double *r = as->x + 3 * tg[b < nb ? b : nb - 1]; /* pad with a real target */
+        tx[b] = r[0], ty[b] = r[1], tz[b] = r[2];
+    }
+    for (int j0 = 0; j0 < as->nv; j0 += CB) {
+        int nc = as->nv - j0 < CB ? as->nv - j0 : CB;
+        for (int jj = 0; jj < nc; jj++) {
+            int j = j0 + jj, p0 = QUAD_FAR_POINTS * as->vt_start[j];
+            far_cell(soa_view(as->far, as->nfar, (size_t)p0),
+                     QUAD_FAR_POINTS * as->vt_start[j + 1] - p0, tx, ty, tz, acc);
+            if (s->slot[j] >= 0) {
+                const double *c = s->corr + 12 * TB * (size_t)s->slot[j];
+                for (int m = 0; m < 12; m++)
+#pragma omp simd
+                    for (int b = 0; b < TB; b++)
+                        acc[m][b] += c[m * TB + b];
+            }
+            if (s->lane[j] >= 0) /* cell j has only triangles incident to j: Y_jj = 0 */
+                for (int m = 6; m < 12; m++)
+                    acc[m][s->lane[j]] = 0.0;
+            for (int b = 0; b < nb; b++)
+                for (int m = 0; m < 6; m++) {
+                    int ra = 3 * b + sym_a[m], rb = 3 * b + sym_b[m];
+                    int ca = 3 * jj + sym_a[m], cb = 3 * jj + sym_b[m];
+                    sx[ra][cb] = sx[rb][ca] = acc[m][b];
+                    sy[ra][cb] = sy[rb][ca] = acc[6 + m][b];
+                }
+        }
+        for (int r = 0; r < 3 * nb; r++) {
+            size_t row = (3 * (size_t)tg[r / 3] + r % 3) * N + 3 * (size_t)j0;
+            memcpy(X + row, sx[r], 3 * (size_t)nc * sizeof(double));
+            memcpy(Y + row, sy[r], 3 * (size_t)nc * sizeof(double));
+        }
     }
 }
 
@@ -537,28 +627,37 @@ int stokes_assemble(int nv, const double *x, int nt, const int *tri, double eta,
                     const stokes_quad_opts *o, double *X, double *Y, long long *n_eval)
 {
     assembly as;
+    if (nv <= 0 || nt <= 0) {
+        if (n_eval)
+            *n_eval = 0;
+        return 0;
+    }
     if (assembly_init(&as, nv, x, nt, tri, eta, o))
         return -1;
     int nblock = (nv + STOKES_TARGET_BLOCK - 1) / STOKES_TARGET_BLOCK, failed = 0;
     long long evals = 0;
 #pragma omp parallel reduction(+ : evals) reduction(| : failed)
     {
-        scratch s = {0};
-        s.cand = malloc((size_t)(nt ? nt : 1) * sizeof *s.cand);
-        failed = soa_alloc(&s.buf, BUF_POINTS) || !s.cand;
+        scratch s;
+        failed = scratch_init(&s, nv, nt) != 0;
 #pragma omp for schedule(dynamic, 1)
         for (int blk = 0; blk < nblock; blk++) {
             if (failed)
                 continue;
             int i0 = blk * STOKES_TARGET_BLOCK;
             int nb = nv - i0 < STOKES_TARGET_BLOCK ? nv - i0 : STOKES_TARGET_BLOCK;
-            far_pass(&as, i0, nb, X, Y);
-            s.evals += (long long)nb * QUAD_FAR_POINTS * 3 * nt;
-            correction_pass(&as, i0, nb, X, Y, &s);
+            const int *tg = as.zorder + i0;
+            corr_reset(&s);
+            for (int b = 0; b < nb; b++)
+                s.lane[tg[b]] = b;
+            correction_pass(&as, tg, nb, &s);
+            far_pass(&as, tg, nb, &s, X, Y);
+            for (int b = 0; b < nb; b++)
+                s.lane[tg[b]] = -1;
+            s.evals += (long long)nb * (long long)as.nfar;
         }
         evals = s.evals;
-        free(s.cand);
-        soa_free(&s.buf);
+        scratch_free(&s);
     }
     assembly_free(&as);
     if (n_eval)

@@ -26,6 +26,23 @@ static const char *series_cols[] = {"t", "energy", "volume", "max_speed", "press
                                     "observable"};
 enum { NSERIES = 7 };
 
+/* The sheet with its Cauchy stress (cell data) and vertical displacement
+ * (point data); name "sheet_NNNN.vtu". */
+static int write_sheet_frame(const droplet_sim *s, const char *dir, const char *name, ds_err *err)
+{
+    const sheet_sim *sh = s->sheet;
+    double *T = malloc(sizeof(double) * (9 * (size_t)sh->nt + (size_t)sh->nv));
+    if (!T)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory writing %s", name);
+    double *dz = T + 9 * (size_t)sh->nt;
+    sheet_stress(sh, sh->x, T);
+    sheet_vertical_displacement(sh, sh->x, dz);
+    vtu_field f[2] = {{"stress", VTU_CELL, 9, T}, {"vertical_displacement", VTU_POINT, 1, dz}};
+    int rc = vtu_write(dir, name, sh->nv, sh->x, sh->nt, sh->m.tri, 2, f, err);
+    free(T);
+    return rc;
+}
+
 static int write_drop_frame(const droplet_sim *s, const char *dir, const char *name, ds_err *err)
 {
     const mesh *m = &s->drop;
@@ -45,6 +62,17 @@ static int write_drop_frame(const droplet_sim *s, const char *dir, const char *n
     return rc;
 }
 
+static int write_frames(const droplet_sim *s, const char *dir, int frame, ds_err *err)
+{
+    char name[64];
+    out_frame_name(name, sizeof name, "drop", frame);
+    DS_TRY(write_drop_frame(s, dir, name, err));
+    if (!s->sheet)
+        return DS_OK;
+    out_frame_name(name, sizeof name, "sheet", frame);
+    return write_sheet_frame(s, dir, name, err);
+}
+
 /* The observable that the series follows: the P_l amplitude for the free
  * drop, the mean contact angle for a droplet on a substrate. */
 static double observable(const droplet_sim *s)
@@ -58,10 +86,11 @@ static int load_droplet(const ds_params *p, int substrate, droplet_sim *s, ds_er
 {
     mesh m;
     DS_TRY(mesh_read_msh(p->drop_mesh, MESH_DROPLET, &m, err));
-    if (substrate == SUBSTRATE_RIGID && m.ncl == 0) {
+    if (substrate != SUBSTRATE_NONE && m.ncl == 0) {
         mesh_free(&m);
-        return DS_FAIL(err, DS_EINPUT, "%s: protocol rigid needs a droplet mesh with a cap (tag 1) "
-                                       "and a base (tag 2)", p->drop_mesh);
+        return DS_FAIL(err, DS_EINPUT, "%s: protocol %s needs a droplet mesh with a cap (tag 1) "
+                                       "and a base (tag 2)", p->drop_mesh,
+                       params_protocol_name(p->protocol));
     }
     int rc = droplet_sim_init(s, p, &m, substrate, err);
     if (rc != DS_OK) {
@@ -111,9 +140,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     double e_prev = droplet_free_energy(&s.drop, s.x, s.cos_theta_eq, NULL, NULL);
     s.energy = e_prev;
     s.volume = mesh_volume(&s.drop, s.x);
-    char name[64];
-    out_frame_name(name, sizeof name, "drop", frame++);
-    rc = write_drop_frame(&s, p->out_dir, name, err);
+    rc = write_frames(&s, p->out_dir, frame++, err);
     double next_frame = t_end / N_FRAMES;
     double max_de = 0; /* largest energy increase in one step */
     while (rc == DS_OK && s.t < t_end * (1 - 1e-12)) {
@@ -131,8 +158,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         e_prev = s.energy;
         progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
         if (rc == DS_OK && s.t >= next_frame) {
-            out_frame_name(name, sizeof name, "drop", frame++);
-            rc = write_drop_frame(&s, p->out_dir, name, err);
+            rc = write_frames(&s, p->out_dir, frame++, err);
             next_frame += t_end / N_FRAMES;
         }
         if (substrate != SUBSTRATE_NONE && s.max_speed < EQ_SPEED && de_rate < EQ_DENERGY) {
@@ -146,6 +172,10 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     /* Outputs are written for a failed run too: they hold the last good state. */
     ds_err werr = {0};
     int wrc = write_drop_frame(&s, p->out_dir, "drop_final.vtu", &werr);
+    if (wrc == DS_OK && s.sheet)
+        wrc = write_sheet_frame(&s, p->out_dir, "sheet_final.vtu", &werr);
+    if (wrc == DS_OK && s.sheet)
+        wrc = scene_write_stress_profile(&s, p->out_dir, &werr);
     if (wrc == DS_OK)
         wrc = csv_table_write(series, p->out_dir, "series.csv", &werr);
     if (wrc == DS_OK) {
@@ -181,23 +211,21 @@ int protocol_run(const ds_params *p, ds_err *err)
     case PROTO_RIGID:
         return run_droplet_scene(p, SUBSTRATE_RIGID, err);
     default:
-        return DS_FAIL(err, DS_EINPUT, "protocol '%s' needs the elastic sheet, not in this build",
-                       params_protocol_name(p->protocol));
+        return run_droplet_scene(p, SUBSTRATE_SHEET, err);
     }
 }
 
 int protocol_bench(const ds_params *p, ds_err *err)
 {
-    int substrate = p->protocol == PROTO_FREE_DROP ? SUBSTRATE_NONE : SUBSTRATE_RIGID;
-    if (p->protocol != PROTO_FREE_DROP && p->protocol != PROTO_RIGID)
-        return DS_FAIL(err, DS_EINPUT, "bench: protocol '%s' not in this build",
-                       params_protocol_name(p->protocol));
+    int substrate = p->protocol == PROTO_FREE_DROP ? SUBSTRATE_NONE
+                    : p->protocol == PROTO_RIGID   ? SUBSTRATE_RIGID
+                                                   : SUBSTRATE_SHEET;
     droplet_sim s;
     DS_TRY(load_droplet(p, substrate, &s, err));
     double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
     /* one step outside the timing: first-touch of the big arrays */
     int rc = droplet_sim_step(&s, dt, err);
-    s.t_assembly = s.t_factor = s.t_other = 0;
+    s.t_assembly = s.t_factor = s.t_other = s.t_sheet = 0;
     double w0 = omp_get_wtime();
     for (int k = 0; k < p->steps && rc == DS_OK; k++)
         rc = droplet_sim_step(&s, dt, err);

@@ -243,9 +243,9 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
     out_json_int(&j, "dense_n", s->es.n);
     out_json_num(&j, "time_per_step_s", wall / steps);
     out_json_num(&j, "assembly_s", s->t_assembly / steps);
-    out_json_num(&j, "sheet_s", 0.0);
+    out_json_num(&j, "sheet_s", s->t_sheet / steps);
     out_json_num(&j, "factor_s", s->t_factor / steps);
-    out_json_num(&j, "other_s", (wall - s->t_assembly - s->t_factor) / steps);
+    out_json_num(&j, "other_s", (wall - s->t_assembly - s->t_factor - s->t_sheet) / steps);
     out_json_num(&j, "dgetrf_s", time_dgetrf(s->es.n));
     out_json_num(&j, "kernel_evals_per_step", (double)s->n_eval / (steps + 1));
     int rc = out_json_end(&j, err);
@@ -253,4 +253,31 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
         rc = out_json_print(&j, fp, err);
     out_json_free(&j);
     return rc;
+}
+
+int scene_write_stress_profile(const droplet_sim *s, const char *dir, ds_err *err)
+{
+    enum { NB = 40 };
+    const sheet_sim *sh = s->sheet;
+    double *T = malloc(sizeof(double) * 9 * (size_t)sh->nt);
+    if (!T)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    sheet_stress(sh, sh->x, T);
+    double r[NB], trr[NB], tpp[NB], area[NB], data[NB * 5];
+    int count[NB];
+    double centre[3] = {0, 0, 0};
+    for (int k = 0; k < s->drop.ncl; k++)
+        for (int a = 0; a < 3; a++)
+            centre[a] += s->x[3 * s->drop.cl[k] + a] / s->drop.ncl;
+    stress_profile(&sh->m, sh->x, T, centre, NB, 2.0, r, trr, tpp, area, count);
+    for (int b = 0; b < NB; b++) {
+        data[5 * b] = r[b];
+        data[5 * b + 1] = trr[b];
+        data[5 * b + 2] = tpp[b];
+        data[5 * b + 3] = area[b];
+        data[5 * b + 4] = count[b];
+    }
+    const char *names[] = {"r", "T_rr", "T_phiphi", "area", "triangles"};
+    free(T);
+    return out_table_write(dir, "stress_profile.csv", 5, names, NB, data, err);
 }

@@ -117,6 +117,7 @@ void sheet_relax_work_free(sheet_relax_work *w)
     free(w->f_try);
     free(w->f);
     free(w->frozen);
+    free(w->frozen_factored);
     free(w->n_ref);
     memset(w, 0, sizeof *w);
 }
@@ -131,8 +132,10 @@ int sheet_relax_work_init(sheet_sim *s, ds_err *err)
     w->f_try = malloc(n3 * sizeof *w->f_try);
     w->f = malloc(n3 * sizeof *w->f);
     w->frozen = malloc(n3);
+    w->frozen_factored = malloc(n3);
     w->n_ref = malloc((size_t)3 * s->nt * sizeof *w->n_ref);
-    if (!w->step || !w->x_try || !w->f_try || !w->f || !w->frozen || !w->n_ref ||
+    if (!w->step || !w->x_try || !w->f_try || !w->f || !w->frozen || !w->frozen_factored ||
+        !w->n_ref ||
         matrix_graph(s, &w->adj_start, &w->adj) ||
         sheet_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
         sheet_relax_work_free(w);
@@ -146,7 +149,7 @@ int sheet_relax_work_init(sheet_sim *s, ds_err *err)
 
 sheet_relax_opts sheet_relax_opts_default(void)
 {
-    sheet_relax_opts o = {1e-8, 0.0, 100};
+    sheet_relax_opts o = {1e-8, 0.0, 100, 1};
     return o;
 }
 
@@ -200,30 +203,41 @@ static int folded(const sheet_sim *s, const double *x)
     return 0;
 }
 
-/* Solve H step = f + f_ext for the free components; Levenberg shifts if
- * the factorisation fails.  Returns 0 or -1. */
-static int newton_step(sheet_sim *s, const double *f_ext, int *shifts)
+/* Factor the Newton matrix at s->x, with Levenberg shifts if needed.
+ * Returns 0 or -1. */
+static int factorize(sheet_sim *s, sheet_relax_stats *st)
 {
     sheet_relax_work *w = &s->rw;
     double mu = 0.0;
+    w->factor_valid = 0;
     for (int attempt = 0; attempt < 8; attempt++) {
         double dmax = assemble_newton_matrix(s, s->x, mu);
+        st->factorizations++;
         if (sheet_chol_factor(&w->chol) == 0) {
-            for (int i = 0; i < 3 * s->nv; i++)
-                w->step[i] = w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0);
-            sheet_chol_solve(&w->chol, w->step);
+            w->factor_valid = 1;
+            memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
             return 0;
         }
         mu = mu == 0.0 ? 1e-10 * dmax : 100.0 * mu;
-        (*shifts)++;
+        st->shifts++;
     }
     return -1;
 }
 
-/* Backtracking line search along w->step from s->x (energy E, residual r).
- * On success s->x, w->f and *E are the accepted point's; returns 0 or -1. */
-static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_sheet, double r,
-                       sheet_relax_stats *st)
+/* step = H^-1 (f + f_ext) on the free components, with the current factor. */
+static void solve_step(sheet_sim *s, const double *f_ext)
+{
+    sheet_relax_work *w = &s->rw;
+    for (int i = 0; i < 3 * s->nv; i++)
+        w->step[i] = w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0);
+    sheet_chol_solve(&w->chol, w->step);
+}
+
+/* Backtracking line search along w->step from s->x (energy E, residual r),
+ * at most max_trials step lengths 1, 1/2, ...  On success s->x, w->f, *E
+ * and *r are the accepted point's; returns 0 or -1. */
+static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_sheet, double *r,
+                       int max_trials, sheet_relax_stats *st)
 {
     sheet_relax_work *w = &s->rw;
     const int n3 = 3 * s->nv;
@@ -231,7 +245,7 @@ static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_s
     for (int i = 0; i < n3; i++)
         slope += w->step[i] * (w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0));
     double alpha = 1.0;
-    for (int bt = 0; bt < 60; bt++, alpha *= 0.5) {
+    for (int bt = 0; bt < max_trials; bt++, alpha *= 0.5) {
         for (int i = 0; i < n3; i++)
             w->x_try[i] = s->x[i] + alpha * w->step[i];
         if (bt > 0)
@@ -243,18 +257,36 @@ static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_s
             continue;
         /* energies below this difference are rounding noise */
         double noise = 1e-13 * (fabs(*E) + fabs(*E_sheet)) + 1e-300;
+        double r_try = residual(s, w->f_try, f_ext);
         int armijo = Et <= *E - 1e-4 * alpha * slope;
-        int flat = fabs(Et - *E) <= noise && residual(s, w->f_try, f_ext) < r;
+        int flat = fabs(Et - *E) <= noise && r_try < *r;
         if (armijo || flat) {
             st->max_energy_rise = fmax(st->max_energy_rise, Et - *E);
             memcpy(s->x, w->x_try, (size_t)n3 * sizeof *s->x);
             memcpy(w->f, w->f_try, (size_t)n3 * sizeof *w->f);
             *E = Et;
             *E_sheet = Es;
+            *r = r_try;
             return 0;
         }
     }
     return -1;
+}
+
+/* A chord step with the kept factor: one trial at full length.  The factor
+ * stays in use only while it at least halves the residual. */
+static void chord_step(sheet_sim *s, const double *f_ext, double *E, double *Es,
+                       sheet_relax_stats *st)
+{
+    sheet_relax_work *w = &s->rw;
+    double r = residual(s, w->f, f_ext), r_new = r;
+    solve_step(s, f_ext);
+    if (line_search(s, f_ext, E, Es, &r_new, 1, st) == 0) {
+        st->iterations++;
+        st->chord_steps++;
+    }
+    if (!(r_new <= 0.5 * r))
+        w->factor_valid = 0;
 }
 
 int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
@@ -265,7 +297,8 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
     sheet_relax_stats st = {0};
     st.max_energy_rise = -INFINITY;
     sheet_relax_work *w = &s->rw;
-    for (int i = 0; i < 3 * s->nv; i++)
+    const size_t n3 = (size_t)3 * s->nv;
+    for (size_t i = 0; i < n3; i++)
         w->frozen[i] = s->fixed[i] || (hold && hold[i]);
     double Es, E = total_energy(s, s->x, f_ext, w->f, &Es);
     st.energy_start = E;
@@ -289,11 +322,16 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
                          st.iterations, r, fmax(o.atol, o.rtol * st.f_scale));
             break;
         }
-        if (newton_step(s, f_ext, &st.shifts) != 0) {
+        if (o.reuse_factor && w->factor_valid && !memcmp(w->frozen, w->frozen_factored, n3)) {
+            chord_step(s, f_ext, &E, &Es, &st);
+            continue;
+        }
+        if (factorize(s, &st) != 0) {
             rc = ds_fail(err, DS_ENUMERIC, "sheet_relax: Newton matrix not factorisable");
             break;
         }
-        if (line_search(s, f_ext, &E, &Es, r, &st) != 0) {
+        solve_step(s, f_ext);
+        if (line_search(s, f_ext, &E, &Es, &r, 60, &st) != 0) {
             rc = ds_fail(err, DS_ENUMERIC,
                          "sheet_relax: line search found no lower energy (|f| = %.3g)", r);
             break;
@@ -307,4 +345,18 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
     if (stats)
         *stats = st;
     return rc;
+}
+
+int sheet_newton_solve(sheet_sim *s, const unsigned char *hold, double *v, ds_err *err)
+{
+    sheet_relax_work *w = &s->rw;
+    sheet_relax_stats st = {0};
+    for (int i = 0; i < 3 * s->nv; i++)
+        w->frozen[i] = s->fixed[i] || (hold && hold[i]);
+    if (factorize(s, &st) != 0)
+        return ds_fail(err, DS_ENUMERIC, "sheet_newton_solve: Newton matrix not factorisable");
+    for (int i = 0; i < 3 * s->nv; i++)
+        v[i] = w->frozen[i] ? 0.0 : v[i];
+    sheet_chol_solve(&w->chol, v);
+    return DS_OK;
 }

@@ -9,6 +9,26 @@
 #include "droplet.h"
 #include "remesh.h"
 
+/* The sheet of the run, its contact with the base (flat at the start: the
+ * base is already on it) and the force buffer. */
+static int sheet_setup(droplet_sim *s, ds_err *err)
+{
+    s->sheet = calloc(1, sizeof *s->sheet);
+    if (!s->sheet)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    int rc = sheet_sim_init(s->sheet, s->p, err);
+    if (rc != DS_OK) {
+        free(s->sheet);
+        s->sheet = NULL;
+        return rc;
+    }
+    s->fsheet = calloc(3 * (size_t)s->sheet->nv, sizeof(double));
+    if (!s->fsheet)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    DS_TRY(sheet_contact_init(&s->contact, &s->drop, err));
+    return sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err);
+}
+
 int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate, ds_err *err)
 {
     memset(s, 0, sizeof *s);
@@ -50,7 +70,19 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
     }
     s->V0 = mesh_volume(&s->drop, s->x);
     s->implicit = 1;
-    s->remesh_every = substrate == SUBSTRATE_RIGID ? 10 : 0;
+    s->remesh_every = substrate != SUBSTRATE_NONE ? 10 : 0;
+    s->nbase = calloc(n, sizeof(double));
+    if (!s->nbase) {
+        droplet_sim_free(s);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    }
+    if (substrate == SUBSTRATE_SHEET) {
+        int rc = sheet_setup(s, err);
+        if (rc != DS_OK) {
+            droplet_sim_free(s);
+            return rc;
+        }
+    }
     if (capillary_stiffness_init(&s->Lcap, &s->drop)) {
         droplet_sim_free(s);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
@@ -81,6 +113,13 @@ void droplet_sim_free(droplet_sim *s)
     free(s->xold);
     free(s->u1);
     capillary_stiffness_free(&s->Lcap);
+    if (s->sheet) {
+        sheet_sim_free(s->sheet);
+        free(s->sheet);
+        sheet_contact_free(&s->contact);
+    }
+    free(s->fsheet);
+    free(s->nbase);
     constraints_free(&s->cons);
     enhanced_system_free(&s->es);
     memset(s, 0, sizeof *s);
@@ -126,10 +165,16 @@ static int build_constraints(droplet_sim *s, ds_err *err)
     int fail = constraints_begin(c, 0.0) < 0;
     for (int k = 0; k < n && !fail; k++)
         fail = constraints_push(c, k, s->work[k]);
-    if (s->substrate == SUBSTRATE_RIGID) {
+    if (s->substrate != SUBSTRATE_NONE) {
+        /* the base stays on the substrate: no velocity along its normal
+         * (the quasi-static sheet moves between steps, docs/model.md) */
         for (int i = 0; i < nv && !fail; i++)
-            if (is_base(m, i))
-                fail = constraints_begin(c, 0.0) < 0 || constraints_push(c, 3 * i + 2, 1.0);
+            if (is_base(m, i)) {
+                fail = constraints_begin(c, 0.0) < 0;
+                for (int a = 0; a < 3 && !fail; a++)
+                    if (s->nbase[3 * i + a] != 0)
+                        fail = constraints_push(c, 3 * i + a, s->nbase[3 * i + a]);
+            }
     } else {
         droplet_rigid_modes(nv, s->x, s->R);
         for (int k = 0; k < 6 && !fail; k++) {
@@ -144,12 +189,12 @@ static int build_constraints(droplet_sim *s, ds_err *err)
     return DS_OK;
 }
 
-/* Friction of a droplet on the rigid plane, per vertex 3x3 blocks D:
+/* Friction of a droplet on its substrate, per vertex 3x3 blocks D:
  * contact-line friction P_cl^T M P_cl (paper Eq. cl_friction_matrix) on the
  * in-plane normal to the line, and Navier slip P^T Q P (Q_ii = eta/l_s A_i)
- * on the tangential velocity of the wetted base.  The substrate does not
- * move, so G_slip contributes nothing here. */
-static void friction_rigid_substrate(droplet_sim *s)
+ * on the tangential velocity of the wetted base.  The sheet is quasi-static
+ * (it moves between droplet steps), so G_slip does not enter the solve. */
+static void friction_substrate(droplet_sim *s)
 {
     const mesh *m = &s->drop;
     const ds_params *p = s->p;
@@ -157,9 +202,12 @@ static void friction_rigid_substrate(droplet_sim *s)
     mesh_vertex_areas(m, s->x, s->work);
     for (int i = 0; i < m->nv; i++)
         if (m->vclass[i] == VTX_BASE) {
+            /* Q (1 - n n^T): the tangential velocity of the wetted base */
             double q = p->eta / p->slip_length * s->work[i];
-            s->D[9 * i + 0] = q;
-            s->D[9 * i + 4] = q;
+            const double *nb = s->nbase + 3 * i;
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++)
+                    s->D[9 * i + 3 * a + b] = q * ((a == b) - nb[a] * nb[b]);
         }
     contact_line_angles(m, &s->ce, s->x, s->theta_cl);
     contact_line_lengths(m, s->x, s->l_cl);
@@ -210,8 +258,10 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
     if (s->jump_geometric)
         jump_coefficients_geometric(s);
     droplet_capillary_force(m, s->x, s->cos_theta_eq, s->F, s->work);
-    if (s->substrate == SUBSTRATE_RIGID)
-        friction_rigid_substrate(s);
+    if (s->substrate != SUBSTRATE_NONE) {
+        base_vertex_normals(m, s->x, s->nbase);
+        friction_substrate(s);
+    }
     DS_TRY(build_constraints(s, err));
     /* deflation direction: the volume gradient (first constraint) */
     double g2 = 0;
@@ -260,7 +310,7 @@ static void project_volume(droplet_sim *s)
         mesh_volume_gradient(m, s->x, s->work);
         double gg = 0;
         for (int i = 0; i < nv; i++) {
-            if (s->substrate == SUBSTRATE_RIGID && is_base(m, i))
+            if (s->substrate != SUBSTRATE_NONE && is_base(m, i))
                 for (int a = 0; a < 3; a++)
                     s->work[3 * i + a] = 0;
             for (int a = 0; a < 3; a++)
@@ -304,6 +354,34 @@ static int check_state(droplet_sim *s, const double *xold, ds_err *err)
     return DS_OK;
 }
 
+/* The quasi-static sheet under the droplet: locate the moved base vertices
+ * on the sheet, hand the forces of the wetted interface (capillary forces
+ * plus pressure, F_i + p0 grad_i V: at equilibrium exactly the reaction to
+ * the contact multipliers) to the sheet through W^T, apply the protocol's
+ * strain at t + dt, relax the sheet to equilibrium and put the base back
+ * on it through W. */
+static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    sheet_sim *sh = s->sheet;
+    DS_TRY(sheet_contact_locate(&s->contact, m, s->x, &sh->m, sh->x, err));
+    droplet_capillary_force(m, s->x, s->cos_theta_eq, s->F, s->work);
+    mesh_volume_gradient(m, s->x, s->work);
+    for (int i = 0; i < m->nv; i++)
+        for (int a = 0; a < 3; a++)
+            s->u1[3 * i + a] =
+                is_base(m, i) ? s->F[3 * i + a] + s->pressure * s->work[3 * i + a] : 0.0;
+    sheet_contact_transfer(&s->contact, &sh->m, s->u1, s->fsheet);
+    sheet_set_strain(sh, sheet_strain_at(s->p, s->t + s->dt_last));
+    sheet_relax_opts ro = sheet_relax_opts_default();
+    sheet_relax_stats st;
+    DS_TRY(sheet_relax(sh, NULL, s->fsheet, &ro, &st, err));
+    s->sheet_iterations = st.iterations;
+    sheet_contact_follow(&s->contact, &sh->m, sh->x, s->x);
+    sheet_energy_forces(sh, sh->x, s->fsheet, &s->sheet_energy);
+    return DS_OK;
+}
+
 int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
 {
     const mesh *m = &s->drop;
@@ -326,6 +404,7 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
         return rc;
     }
     double t0 = omp_get_wtime();
+    s->dt_last = dt;
     for (int k = 0; k < n; k++)
         s->x[k] += dt * s->u[k];
     if (s->substrate == SUBSTRATE_RIGID)
@@ -336,7 +415,17 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
         remesh_opts ro;
         remesh_defaults(&ro);
         ro.base_planar = s->substrate == SUBSTRATE_RIGID;
+        ro.sweeps = s->substrate == SUBSTRATE_SHEET ? 1 : ro.sweeps;
         remesh_droplet(m, s->x, &ro, s->X); /* X is free scratch until the next assembly */
+    }
+    if (s->sheet) {
+        double ts = omp_get_wtime();
+        rc = sheet_follow_droplet(s, err);
+        s->t_sheet += omp_get_wtime() - ts;
+        if (rc != DS_OK) {
+            memcpy(s->x, xold, sizeof(double) * (size_t)n);
+            return rc;
+        }
     }
     project_volume(s);
     s->dt_last = dt;
@@ -348,7 +437,7 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
     s->t += dt;
     s->steps++;
     s->volume = mesh_volume(m, s->x);
-    s->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
+    s->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL) + s->sheet_energy;
     s->t_other += omp_get_wtime() - t0;
     return DS_OK;
 }
