@@ -15,6 +15,7 @@ typedef struct scene_summary {
     double h_l, h_u, h, theta_l_deg, theta_u_deg, theta_macro_deg, theta_micro_deg;
     double contact_radius, aspect_ratio, dtheta_rel, focal_length;
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
+    double max_energy_increase_remesh; /* over the tangential-redistribution steps */
     int dense_n;
     /* substrate: rate of the exponential approach of the mean contact angle */
     double relax_rate;

@@ -41,7 +41,10 @@ typedef struct droplet_sim {
     int heun;             /* 1: explicit Heun (RK2, two solves per step) instead of Euler */
     int jump_geometric;   /* 1: c_i = 1/2 (theta_i/2pi on the contact line), the paper's
                              choice; 0: c_i = -sum_j Y_ij, the rigid-mode identity (default) */
-    int remesh_every;     /* tangential redistribution every so many steps (0: never) */
+    int remesh;           /* tangential redistribution when triangles degrade (0: never) */
+    double remesh_angle;  /* ... i.e. when the smallest angle falls below this (degrees) */
+    int n_remesh;         /* redistributions so far */
+    int remeshed_last;    /* the last step redistributed */
     double *nbase;        /* 3nv: unit normal of the wetted base (into the substrate) */
     /* elastic sheet (SUBSTRATE_SHEET): quasi-static, relaxed after every
      * droplet step under the forces of the wetted base (docs/model.md) */
@@ -56,6 +59,7 @@ typedef struct droplet_sim {
     stokes_quad_opts qo;
     /* diagnostics of the last step */
     double energy, volume, max_speed, pressure, rcond, dt_last;
+    double max_shape_speed; /* largest normal (shape-changing) vertex speed */
     double t_assembly, t_factor, t_other; /* accumulated seconds */
     long long n_eval;
 } droplet_sim;
@@ -80,6 +84,6 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
 
 /* Safety factor of the automatic step (stability bound ~1.27, docs/model.md). */
 #define DT_CAPILLARY 0.5
-#define DT_IMPLICIT 5.0
+#define DT_IMPLICIT 20.0
 
 #endif

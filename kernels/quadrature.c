@@ -159,3 +159,29 @@ void dual_subtriangle(const double *v0, const double *v1, const double *v2, int 
         }
     }
 }
+
+double quad_tri_area(const double S[3][3])
+{
+    double e1[3], e2[3];
+    for (int d = 0; d < 3; d++) {
+        e1[d] = S[1][d] - S[0][d];
+        e2[d] = S[2][d] - S[0][d];
+    }
+    double cx = e1[1] * e2[2] - e1[2] * e2[1];
+    double cy = e1[2] * e2[0] - e1[0] * e2[2];
+    double cz = e1[0] * e2[1] - e1[1] * e2[0];
+    return 0.5 * sqrt(cx * cx + cy * cy + cz * cz);
+}
+
+double quad_tri_size(const double S[3][3])
+{
+    double h2 = 0.0;
+    for (int e = 0; e < 3; e++) {
+        const double *p = S[e], *q = S[(e + 1) % 3];
+        double l2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                    (p[2] - q[2]) * (p[2] - q[2]);
+        if (l2 > h2)
+            h2 = l2;
+    }
+    return sqrt(h2);
+}

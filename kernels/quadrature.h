@@ -72,6 +72,11 @@ quad_rule quad_rule_get(int n);
 void dual_subtriangle(const double *v0, const double *v1, const double *v2, int k, int s,
                       double S[3][3]);
 
+/* Area and size (longest edge) of the triangle S[0], S[1], S[2].  Shared by
+ * both twins: every decision of the rule is taken on these numbers. */
+double quad_tri_area(const double S[3][3]);
+double quad_tri_size(const double S[3][3]);
+
 /* Quadrature tiers of a (target, triangle) pair. */
 enum quad_tier { QUAD_INCIDENT = 0, QUAD_NEAR = 1, QUAD_MEDIUM = 2, QUAD_FAR = 3 };
 

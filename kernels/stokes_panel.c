@@ -1,25 +1,27 @@
 /* stokes_panel.c -- tuned assembly of the Stokes boundary-integral operators
  * X and Y of paper Eq. friction_droplet (contract: stokes_panel.h; the rule:
- * quadrature.h; design and accuracy study: docs/kernels.md).  The reference
- * twin stokes_panel_ref.c evaluates the same rule plainly.
+ * quadrature.h; design, accuracy study and timings: docs/kernels.md).  The
+ * reference twin stokes_panel_ref.c evaluates the same rule plainly.
  *
- * Work is split by blocks of STOKES_TARGET_BLOCK target vertices; a thread
- * owns the block's whole rows of X and Y, so there are no races and the
- * result does not depend on the thread count.  Per block, two passes:
+ * Targets are taken in blocks of STOKES_TARGET_BLOCK vertices, consecutive
+ * along a Z-curve so that a block is compact; a thread owns the block's whole
+ * rows of X and Y, so there are no races and the result is bitwise the same
+ * for any thread count.  Per block, two passes:
  *
+ *   correction pass  for the few (target, triangle) pairs that are not far
+ *                    (incident, near, medium): the proper rule minus the far
+ *                    rule, summed per cell into a block-private buffer;
  *   far pass         the far rule (QUAD_FAR_POINTS per dual quadrilateral)
  *                    for every (target, cell) pair, cell by cell, vectorised
- *                    across the block's targets.  This is nearly all of the
- *                    work and it is branch-free; it writes every entry.
- *   correction pass  for the few (target, triangle) pairs that are not far
- *                    (incident, near, medium), add the proper rule minus the
- *                    far rule already counted.
+ *                    across the block's targets and branch-free -- nearly all
+ *                    of the work -- plus the corrections; every entry of the
+ *                    block's rows is written once, streamed past the cache.
  *
  * Every rule is reduced to a list of source points with weights: the far and
  * medium rules directly (precomputed per corner, structure of arrays), the
  * adaptive subdivision as the medium rule on its leaves, and the Duffy rule
  * of an incident panel as Oseen evaluations on the far edge of each piece
- * (see pieces_incident).  The prefactors 1/(8 pi eta A_j) and -6/(8 pi) are
+ * (incident_points).  The prefactors 1/(8 pi eta A_j) and -6/(8 pi) are
  * folded into the weights.
  */
 #include "stokes_panel.h"
@@ -28,8 +30,12 @@
 #include "quadrature.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 void stokes_quad_defaults(stokes_quad_opts *o)
 {
@@ -66,11 +72,14 @@ static void soa_put(double *base, size_t stride, size_t q, const double *r, doub
     p[4 * stride] = wn[0], p[5 * stride] = wn[1], p[6 * stride] = wn[2];
 }
 
-/* Points of the medium set of one corner: its two sub-triangles' medium rule,
- * then its far rule with the weights negated, so that one sum replaces the
- * far rule of the far pass by the medium rule. */
+/* Points of the medium set of one corner: the medium rule of sub-triangle 0,
+ * the corner's far rule with the weights negated, the medium rule of
+ * sub-triangle 1.  One sum over all of it replaces the far rule of the far
+ * pass by the medium rule; in this order every partial use (a sub-triangle
+ * that is subdivided, or both) is one contiguous range as well. */
 #define MED_PER_CORNER (2 * QUAD_MEDIUM_POINTS + QUAD_FAR_POINTS)
-#define MED_FAR_OFFSET (2 * QUAD_MEDIUM_POINTS)
+#define MED_FAR_OFFSET QUAD_MEDIUM_POINTS
+#define MED_SUB1_OFFSET (QUAD_MEDIUM_POINTS + QUAD_FAR_POINTS)
 /* Capacity of the per-thread buffer of the rules built on the fly. */
 #define BUF_POINTS 1024
 
@@ -90,6 +99,8 @@ typedef struct assembly {
     double *far;             /* far rule, cell j at [QUAD_FAR_POINTS vt_start[j], ..), stride nfar */
     size_t nfar;
     double *med;             /* corner c: a block of 7 MED_PER_CORNER at 7 MED_PER_CORNER c */
+    double *subc;            /* corner c, sub-triangle s: centroid at 3 (2c + s) */
+    double *subh;            /* ... and size at 2c + s (the first split decision) */
     int *zorder;             /* targets in Z-curve order; blocks are runs of it */
 } assembly;
 
@@ -154,35 +165,6 @@ static void far_cell(point_soa v, int n, const double *tx, const double *ty, con
 }
 
 static const int sym_a[6] = {0, 0, 0, 1, 1, 2}, sym_b[6] = {0, 1, 2, 1, 2, 2};
-
-/* ---- geometry, written exactly as in the reference twin so that both take
- * the same subdivision decisions ---- */
-
-static double tri_area(const double S[3][3])
-{
-    double e1[3], e2[3];
-    for (int d = 0; d < 3; d++) {
-        e1[d] = S[1][d] - S[0][d];
-        e2[d] = S[2][d] - S[0][d];
-    }
-    double cx = e1[1] * e2[2] - e1[2] * e2[1];
-    double cy = e1[2] * e2[0] - e1[0] * e2[2];
-    double cz = e1[0] * e2[1] - e1[1] * e2[0];
-    return 0.5 * sqrt(cx * cx + cy * cy + cz * cz);
-}
-
-static double tri_size(const double S[3][3])
-{
-    double h2 = 0.0;
-    for (int e = 0; e < 3; e++) {
-        const double *p = S[e], *q = S[(e + 1) % 3];
-        double l2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                    (p[2] - q[2]) * (p[2] - q[2]);
-        if (l2 > h2)
-            h2 = l2;
-    }
-    return sqrt(h2);
-}
 
 static void tri_vertices(const assembly *as, int t, double T[3][3])
 {
@@ -270,7 +252,7 @@ static void buf_push(scratch *s, const double *ri, const double *r, double wo, c
 static void near_points(scratch *s, const assembly *as, const double *ri, const double S[3][3],
                         int depth, double wcell, const double *wn_unit)
 {
-    double c[3], h = tri_size(S);
+    double c[3], h = quad_tri_size(S);
     for (int d = 0; d < 3; d++)
         c[d] = (S[0][d] + S[1][d] + S[2][d]) / 3.0;
     double d2 = (c[0] - ri[0]) * (c[0] - ri[0]) + (c[1] - ri[1]) * (c[1] - ri[1]) +
@@ -278,7 +260,7 @@ static void near_points(scratch *s, const assembly *as, const double *ri, const 
     double hn = as->op.near_ratio * h;
     if (depth >= as->op.max_depth || d2 >= hn * hn) {
         tri_rule rule = tri_rule_get(QUAD_MEDIUM_POINTS);
-        double area = tri_area(S);
+        double area = quad_tri_area(S);
         for (int q = 0; q < rule.n; q++) {
             double r[3], aw = area * rule.w[q];
             for (int d = 0; d < 3; d++)
@@ -334,6 +316,7 @@ static void assembly_free(assembly *as)
 {
     free(as->cx), free(as->h), free(as->nrm), free(as->wcell);
     free(as->vt_start), free(as->vt_list), free(as->far), free(as->med), free(as->zorder);
+    free(as->subc), free(as->subh);
 }
 
 static int cmp_u64(const void *a, const void *b)
@@ -394,10 +377,10 @@ static void setup_geometry(assembly *as, double eta, double *area_t)
         as->cx[t] = (T[0][0] + T[1][0] + T[2][0]) / 3.0;
         as->cy[t] = (T[0][1] + T[1][1] + T[2][1]) / 3.0;
         as->cz[t] = (T[0][2] + T[1][2] + T[2][2]) / 3.0;
-        as->h[t] = tri_size(T);
+        as->h[t] = quad_tri_size(T);
         area_t[t] = 0.5 * nl;
         for (int k = 0; k < 3; k++) {
-            as->wcell[tri[3 * t + k]] += tri_area(T) / 3.0; /* barycentric dual cell A_j */
+            as->wcell[tri[3 * t + k]] += quad_tri_area(T) / 3.0; /* barycentric dual cell A_j */
             as->vt_start[tri[3 * t + k] + 1]++;
         }
     }
@@ -444,14 +427,17 @@ static void setup_rules(assembly *as, const double *area_t)
         for (int s = 0; s < 2; s++) {
             double S[3][3];
             dual_subtriangle(T[0], T[1], T[2], k, s, S);
-            double area = tri_area(S);
+            double area = quad_tri_area(S);
+            for (int d = 0; d < 3; d++) /* as near_points computes them */
+                as->subc[3 * (2 * c + s) + d] = (S[0][d] + S[1][d] + S[2][d]) / 3.0;
+            as->subh[2 * c + s] = quad_tri_size(S);
             for (int q = 0; q < med.n; q++) {
                 double r[3], aw = area * med.w[q];
                 for (int d = 0; d < 3; d++)
                     r[d] = med.bary[q][0] * S[0][d] + med.bary[q][1] * S[1][d] + med.bary[q][2] * S[2][d];
                 double w3[3] = {aw * wn[0], aw * wn[1], aw * wn[2]};
                 soa_put(as->med + 7 * MED_PER_CORNER * (size_t)c, MED_PER_CORNER,
-                        (size_t)(s * med.n + q), r, aw * as->wcell[tri[c]], w3);
+                        (size_t)(s ? MED_SUB1_OFFSET : 0) + q, r, aw * as->wcell[tri[c]], w3);
             }
         }
     }
@@ -480,10 +466,12 @@ static int assembly_init(assembly *as, int nv, const double *x, int nt, const in
     as->vt_list = malloc(ncorner * sizeof *as->vt_list);
     as->far = malloc(7 * as->nfar * sizeof *as->far);
     as->med = malloc(7 * MED_PER_CORNER * ncorner * sizeof *as->med);
+    as->subc = malloc(6 * ncorner * sizeof *as->subc);
+    as->subh = malloc(2 * ncorner * sizeof *as->subh);
     as->zorder = malloc((size_t)nv * sizeof *as->zorder);
     double *area_t = malloc((size_t)nt * sizeof *area_t);
     if (!as->zorder || z_order(nv, x, as->zorder) || !as->cx || !as->h || !as->nrm || !as->wcell || !as->vt_start || !as->vt_list ||
-        !as->far || !as->med || !area_t) {
+        !as->far || !as->med || !as->subc || !as->subh || !area_t) {
         free(area_t);
         assembly_free(as);
         return -1;
@@ -523,23 +511,40 @@ static int block_candidates(const assembly *as, const int *tg, int nb, int *cand
     return n;
 }
 
-/* The rule of its tier minus the far rule, for corner c and target i (lane b). */
+/* Does near_points split sub-triangle s of corner c at depth 0?  The same
+ * test on the same numbers as there (and in the reference twin). */
+static int splits(const assembly *as, const double *ri, int c, int s)
+{
+    const double *cs = as->subc + 3 * (2 * c + s);
+    double d2 = (cs[0] - ri[0]) * (cs[0] - ri[0]) + (cs[1] - ri[1]) * (cs[1] - ri[1]) +
+                (cs[2] - ri[2]) * (cs[2] - ri[2]);
+    double hn = as->op.near_ratio * as->subh[2 * c + s];
+    return as->op.max_depth > 0 && d2 < hn * hn;
+}
+
+/* The rule of its tier minus the far rule, for corner c and target i (lane b).
+ * A near sub-triangle that is not split gets the medium rule, which is in
+ * the corner's medium set already; only split ones are built point by point. */
 static void correct_corner(const assembly *as, scratch *s, int i, int b, int c, int tier)
 {
     int t = c / 3, k = c % 3, j = as->tri[c];
     const double *ri = as->x + 3 * i, *n = as->nrm + 3 * t;
+    int split[2] = {0, 0};
+    if (tier == QUAD_NEAR)
+        split[0] = splits(as, ri, c, 0), split[1] = splits(as, ri, c, 1);
+    int lo = tier == QUAD_INCIDENT || split[0] ? MED_FAR_OFFSET : 0;
+    int hi = tier == QUAD_INCIDENT || split[1] ? MED_SUB1_OFFSET : MED_PER_CORNER;
     memset(s->acc, 0, sizeof s->acc);
-    if (tier == QUAD_MEDIUM) {
-        sum_points(ri, med_view(as, c, 0), MED_PER_CORNER, s->acc);
-        s->evals += MED_PER_CORNER;
-    } else {
-        sum_points(ri, med_view(as, c, MED_FAR_OFFSET), QUAD_FAR_POINTS, s->acc);
-        s->evals += QUAD_FAR_POINTS;
+    sum_points(ri, med_view(as, c, lo), hi - lo, s->acc);
+    s->evals += hi - lo;
+    if (tier == QUAD_INCIDENT || split[0] || split[1]) {
         double T[3][3], S[3][3], wn[3];
         for (int d = 0; d < 3; d++)
             wn[d] = -6.0 / (8.0 * QUAD_PI) * n[d];
         tri_vertices(as, t, T);
         for (int sub = 0; sub < 2; sub++) {
+            if (tier == QUAD_NEAR && !split[sub])
+                continue;
             dual_subtriangle(T[0], T[1], T[2], k, sub, S);
             if (tier == QUAD_INCIDENT)
                 incident_points(s, as, ri, S, n, as->h[t], as->wcell[j]);
@@ -576,6 +581,25 @@ static void correction_pass(const assembly *as, const int *tg, int nb, scratch *
                 correct_corner(as, s, i, b, 3 * t + k, tier);
         }
     }
+}
+
+/* Copy n doubles into X or Y with non-temporal stores where the target has
+ * them: the 2 x 9 nv^2 doubles of X and Y are written once and do not fit in
+ * any cache, and bypassing it saves the read-for-ownership (twice the write
+ * bandwidth on the test machine).  Plain memcpy elsewhere. */
+static void copy_out(double *dst, const double *src, size_t n)
+{
+#ifdef __SSE2__
+    size_t k = 0;
+    if (n && ((uintptr_t)dst & 15u))
+        dst[k] = src[k], k++;
+    for (; k + 2 <= n; k += 2)
+        _mm_stream_pd(dst + k, _mm_loadu_pd(src + k));
+    if (k < n)
+        dst[k] = src[k];
+#else
+    memcpy(dst, src, n * sizeof *dst);
+#endif
 }
 
 /* Far rule for all cells plus the block's corrections, staged by chunks of
@@ -617,10 +641,13 @@ static void far_pass(const assembly *as, const int *tg, int nb, const scratch *s
         }
         for (int r = 0; r < 3 * nb; r++) {
             size_t row = (3 * (size_t)tg[r / 3] + r % 3) * N + 3 * (size_t)j0;
-            memcpy(X + row, sx[r], 3 * (size_t)nc * sizeof(double));
-            memcpy(Y + row, sy[r], 3 * (size_t)nc * sizeof(double));
+            copy_out(X + row, sx[r], 3 * (size_t)nc);
+            copy_out(Y + row, sy[r], 3 * (size_t)nc);
         }
     }
+#ifdef __SSE2__
+    _mm_sfence(); /* the streamed rows are complete before the block is done */
+#endif
 }
 
 int stokes_assemble(int nv, const double *x, int nt, const int *tri, double eta,

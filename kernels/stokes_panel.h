@@ -33,7 +33,7 @@ typedef struct stokes_quad_opts {
     int max_depth;      /* subdivision depth limit for near panels */
 } stokes_quad_opts;
 
-/* Defaults chosen by the accuracy study in docs/model.md. */
+/* Defaults chosen by the accuracy study in docs/kernels.md. */
 void stokes_quad_defaults(stokes_quad_opts *o);
 
 /* Tuned: blocked over targets, OpenMP, vectorisable inner loops. */

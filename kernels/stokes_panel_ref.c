@@ -39,37 +39,11 @@ static void kernel_point(const double *ri, const double *r, const double *n, dou
     }
 }
 
-static double tri_area(const double S[3][3])
-{
-    double e1[3], e2[3];
-    for (int d = 0; d < 3; d++) {
-        e1[d] = S[1][d] - S[0][d];
-        e2[d] = S[2][d] - S[0][d];
-    }
-    double cx = e1[1] * e2[2] - e1[2] * e2[1];
-    double cy = e1[2] * e2[0] - e1[0] * e2[2];
-    double cz = e1[0] * e2[1] - e1[1] * e2[0];
-    return 0.5 * sqrt(cx * cx + cy * cy + cz * cz);
-}
-
-static double tri_size(const double S[3][3])
-{
-    double h2 = 0.0;
-    for (int e = 0; e < 3; e++) {
-        const double *p = S[e], *q = S[(e + 1) % 3];
-        double l2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
-                    (p[2] - q[2]) * (p[2] - q[2]);
-        if (l2 > h2)
-            h2 = l2;
-    }
-    return sqrt(h2);
-}
-
 /* A symmetric rule on the flat sub-triangle S; returns the kernel evaluations. */
 static int rule_on(const double *ri, const double S[3][3], const double *n, tri_rule rule,
                     double o[6], double t[6])
 {
-    double area = tri_area(S);
+    double area = quad_tri_area(S);
     for (int q = 0; q < rule.n; q++) {
         double r[3];
         for (int d = 0; d < 3; d++)
@@ -99,7 +73,7 @@ static int quad_on(const double *ri, const double *const v[3], int k, double are
 static int near_on(const double *ri, const double S[3][3], const double *n, int depth,
                     const stokes_quad_opts *op, double o[6], double t[6])
 {
-    double c[3], h = tri_size(S);
+    double c[3], h = quad_tri_size(S);
     for (int d = 0; d < 3; d++)
         c[d] = (S[0][d] + S[1][d] + S[2][d]) / 3.0;
     double d2 = (c[0] - ri[0]) * (c[0] - ri[0]) + (c[1] - ri[1]) * (c[1] - ri[1]) +
@@ -172,7 +146,7 @@ void stokes_oseen_vertex_singular(const double *a, const double *b, const double
         order = QUAD_GL_MAX;
     gauss_legendre01(order, gx, gw);
     double S[3][3] = {{a[0], a[1], a[2]}, {b[0], b[1], b[2]}, {c[0], c[1], c[2]}};
-    oseen_apex(a, b, c, 2.0 * tri_area(S), order, gx, gw, o);
+    oseen_apex(a, b, c, 2.0 * quad_tri_area(S), order, gx, gw, o);
     for (int m = 0; m < 6; m++)
         out[3 * sym_a[m] + sym_b[m]] = out[3 * sym_b[m] + sym_a[m]] = o[m];
 }
@@ -198,7 +172,7 @@ int stokes_assemble_ref(int nv, const double *x, int nt, const int *tri, double 
         for (int k = 0; k < 3; k++)
             memcpy(S[k], x + 3 * tri[3 * t + k], sizeof S[k]);
         for (int k = 0; k < 3; k++)
-            A[tri[3 * t + k]] += tri_area(S) / 3.0; /* barycentric dual cell */
+            A[tri[3 * t + k]] += quad_tri_area(S) / 3.0; /* barycentric dual cell */
     }
     memset(X, 0, N * N * sizeof *X);
     memset(Y, 0, N * N * sizeof *Y);
@@ -225,7 +199,7 @@ int stokes_assemble_ref(int nv, const double *x, int nt, const int *tri, double 
             double nl = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             for (int d = 0; d < 3; d++)
                 n[d] /= nl;
-            double h = tri_size(T), area_t = 0.5 * nl;
+            double h = quad_tri_size(T), area_t = 0.5 * nl;
             double d2 = (c[0] - ri[0]) * (c[0] - ri[0]) + (c[1] - ri[1]) * (c[1] - ri[1]) +
                         (c[2] - ri[2]) * (c[2] - ri[2]);
             int incident = tri[3 * t] == i || tri[3 * t + 1] == i || tri[3 * t + 2] == i;

@@ -15,16 +15,19 @@
 #include "scene.h"
 #include "step.h"
 
-/* Equilibrium (SPEC section 4): every vertex slower than EQ_SPEED (in R0 per
- * tau0) and the free energy changing by less than EQ_DENERGY relative per
- * unit time, both over the last step. */
-#define EQ_SPEED 2e-3
-#define EQ_DENERGY 1e-3
+/* Equilibrium (SPEC section 4): no vertex moving along its normal (nor the
+ * contact line along its in-plane normal) faster than EQ_SPEED (R0 per tau0)
+ * and the free energy changing by less than EQ_DENERGY relative per unit
+ * time, over the last step.  Tangential vertex speeds are not tested: the
+ * BEM's parasitic tangential currents (~0.05) change no shape. */
+#define EQ_SPEED 5e-3
+#define EQ_DENERGY 1e-4
 #define N_FRAMES 10 /* VTU frames written over a run, besides the final one */
 
-static const char *series_cols[] = {"t", "energy", "volume", "max_speed", "pressure", "dt",
-                                    "observable"};
-enum { NSERIES = 7 };
+/* observable: P_l amplitude (free drop) or mean contact angle in degrees */
+static const char *series_cols[] = {"t",  "energy",     "volume",          "max_speed",
+                                    "pressure", "dt", "observable", "max_normal_speed"};
+enum { NSERIES = 8 };
 
 /* The sheet with its Cauchy stress (cell data) and vertical displacement
  * (point data); name "sheet_NNNN.vtu". */
@@ -142,7 +145,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     s.volume = mesh_volume(&s.drop, s.x);
     rc = write_frames(&s, p->out_dir, frame++, err);
     double next_frame = t_end / N_FRAMES;
-    double max_de = 0; /* largest energy increase in one step */
+    double max_de = 0, max_de_remesh = 0; /* largest energy increase in one step */
     while (rc == DS_OK && s.t < t_end * (1 - 1e-12)) {
         double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
         if (s.t + dt > t_end)
@@ -150,10 +153,16 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         rc = droplet_sim_step(&s, dt, err);
         if (rc != DS_OK)
             break;
-        double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s)};
+        double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
+                               s.max_shape_speed};
         rc = csv_table_add_row(series, row, err);
-        if (s.energy - e_prev > max_de)
-            max_de = s.energy - e_prev;
+        /* redistribution steps change the discrete area at O(h^2): kept apart */
+        int remeshed = s.remeshed_last;
+        double de = s.energy - e_prev;
+        if (remeshed && de > max_de_remesh)
+            max_de_remesh = de;
+        if (!remeshed && de > max_de)
+            max_de = de;
         double de_rate = fabs(s.energy - e_prev) / (fabs(s.energy) * dt);
         e_prev = s.energy;
         progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
@@ -161,7 +170,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
             rc = write_frames(&s, p->out_dir, frame++, err);
             next_frame += t_end / N_FRAMES;
         }
-        if (substrate != SUBSTRATE_NONE && s.max_speed < EQ_SPEED && de_rate < EQ_DENERGY) {
+        if (substrate != SUBSTRATE_NONE && s.max_shape_speed < EQ_SPEED && de_rate < EQ_DENERGY) {
             converged = 1;
             break;
         }
@@ -188,6 +197,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         sum.converged = converged;
         sum.wall_s = omp_get_wtime() - wall0;
         sum.max_energy_increase = max_de;
+        sum.max_energy_increase_remesh = max_de_remesh;
         wrc = scene_write_summary(p, &s, &sum, failed ? ferr.msg : NULL, &werr);
         if (wrc == DS_OK && !p->quiet && !failed)
             scene_print_metrics(p, &sum, stdout);

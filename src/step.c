@@ -70,7 +70,9 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
     }
     s->V0 = mesh_volume(&s->drop, s->x);
     s->implicit = 1;
-    s->remesh_every = substrate != SUBSTRATE_NONE ? 10 : 0;
+    s->remesh = substrate != SUBSTRATE_NONE;
+    /* redistribute when the worst triangle has lost 30 % of its smallest angle */
+    s->remesh_angle = 0.7 * mesh_min_angle_deg(&s->drop, s->x);
     s->nbase = calloc(n, sizeof(double));
     if (!s->nbase) {
         droplet_sim_free(s);
@@ -296,6 +298,19 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
             vmax = sp;
     }
     s->max_speed = vmax;
+    /* shape changes only through the normal velocity; tangential vertex
+     * motion (parasitic BEM currents, redistribution) changes nothing */
+    mesh_vertex_normals(m, s->x, s->work);
+    double vn = 0;
+    for (int i = 0; i < nv; i++) {
+        const double *v = s->u + 3 * i, *nn = s->work + 3 * i;
+        vn = fmax(vn, fabs(v[0] * nn[0] + v[1] * nn[1] + v[2] * nn[2]));
+    }
+    for (int k = 0; k < m->ncl && s->substrate != SUBSTRATE_NONE; k++) {
+        const double *v = s->u + 3 * m->cl[k], *nu = s->nu_cl + 3 * k;
+        vn = fmax(vn, fabs(v[0] * nu[0] + v[1] * nu[1] + v[2] * nu[2]));
+    }
+    s->max_shape_speed = vn;
     return DS_OK;
 }
 
@@ -411,12 +426,14 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
         for (int i = 0; i < m->nv; i++)
             if (is_base(m, i))
                 s->x[3 * i + 2] = 0.0;
-    if (s->remesh_every > 0 && (s->steps + 1) % s->remesh_every == 0) {
+    s->remeshed_last = 0;
+    if (s->remesh && mesh_min_angle_deg(m, s->x) < s->remesh_angle) {
         remesh_opts ro;
         remesh_defaults(&ro);
         ro.base_planar = s->substrate == SUBSTRATE_RIGID;
-        ro.sweeps = s->substrate == SUBSTRATE_SHEET ? 1 : ro.sweeps;
         remesh_droplet(m, s->x, &ro, s->X); /* X is free scratch until the next assembly */
+        s->remeshed_last = 1;
+        s->n_remesh++;
     }
     if (s->sheet) {
         double ts = omp_get_wtime();

@@ -1,0 +1,30 @@
+#!/bin/sh
+# Benchmarks -> results/bench/ (make bench).  Usage: bench/run_bench.sh BUILD
+# Each section times one kernel or driver; keep the whole script under ~3 min.
+set -eu
+build=${1:-build}
+out=results/bench
+mkdir -p "$out"
+command -v hyperfine >/dev/null 2>&1 || {
+  echo "run_bench: hyperfine not found (make deps-bench installs it)" >&2
+  exit 1
+}
+
+# ---- Stokes assembly, kernels/stokes_panel.c (docs/kernels.md) ----
+# assembly_<mesh>_<T>t.json        hyperfine over whole runs (read mesh, first
+#                                  call with page faults, 3 timed calls)
+# assembly_<mesh>_<T>t_detail.json the program's own JSON: best/median call,
+#                                  reference twin, evaluations/s, GFLOP/s, DGEMM
+for mesh in drop_coarse drop_fine; do
+  for thr in 1 2; do
+    tag="${mesh}_${thr}t"
+    OMP_NUM_THREADS=$thr "$build/bench/bench_assembly" "meshes/$mesh.msh" 5 \
+      > "$out/assembly_${tag}_detail.json.tmp"
+    mv "$out/assembly_${tag}_detail.json.tmp" "$out/assembly_${tag}_detail.json"
+    OMP_NUM_THREADS=$thr hyperfine --warmup 1 --runs 5 \
+      --export-json "$out/assembly_$tag.json.tmp" \
+      "$build/bench/bench_assembly meshes/$mesh.msh 3 --only tuned" > /dev/null
+    mv "$out/assembly_$tag.json.tmp" "$out/assembly_$tag.json"
+    echo "assembly $tag: $(tr -d '\n ' < "$out/assembly_${tag}_detail.json")"
+  done
+done
