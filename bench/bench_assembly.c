@@ -3,10 +3,12 @@
  *   bench_assembly MESH.msh|ico:LEVEL [reps] [--only tuned|ref|all]
  *
  * Prints one JSON object: seconds of stokes_assemble (best and median of
- * reps, after a first call that also pays the page faults of X and Y) and of
+ * reps, after a first call that also pays the page faults of X and Y; and the
+ * least CPU seconds of a call, all threads: tuned_cpu_s / threads well below
+ * tuned_s means the cores were shared with other work) and of
  * stokes_assemble_ref (one call), kernel evaluations per second, achieved
  * GFLOP/s and, for scale, this machine's DGEMM GFLOP/s (OpenBLAS, same run,
- * same threads).  Flops are counted as FLOPS_PER_EVAL per kernel evaluation:
+ * same threads; only without --only, which times one kernel for hyperfine).  Flops are counted as FLOPS_PER_EVAL per kernel evaluation:
  * one evaluation of O and T.n at one source point for one target is
  *   d = r - r_i (3), r^2 (5), 1/sqrt (2: sqrt and divide), r^-2, wO/r, wO/r^3 (3),
  *   d.wn r^-5 (8), the six d_a d_b (6), six Oseen sums (15), six stresslet sums (12)
@@ -23,8 +25,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define FLOPS_PER_EVAL 54
+
+/* CPU seconds of the whole process (all threads): compared with wall time it
+ * shows whether the threads had their cores to themselves. */
+static double cpu_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -106,7 +118,7 @@ int main(int argc, char **argv)
     double *X = malloc(nn * sizeof *X), *Y = malloc(nn * sizeof *Y);
     double *Xr = do_ref && do_tuned ? malloc(nn * sizeof *Xr) : NULL;
     double *Yr = do_ref && do_tuned ? malloc(nn * sizeof *Yr) : NULL;
-    double *times = malloc((size_t)reps * sizeof *times);
+    double *times = malloc((size_t)reps * sizeof *times), cpu_best = 0.0;
     if (!X || !Y || !times || (do_ref && do_tuned && (!Xr || !Yr))) {
         fprintf(stderr, "bench_assembly: out of memory for nv = %d\n", nv);
         return 3;
@@ -119,9 +131,12 @@ int main(int argc, char **argv)
         stokes_assemble(nv, x, nt, tri, eta, NULL, X, Y, &ev_tuned); /* pays the page faults */
         first = omp_get_wtime() - t0;
         for (int r = 0; r < reps; r++) {
+            double c0 = cpu_seconds();
             t0 = omp_get_wtime();
             stokes_assemble(nv, x, nt, tri, eta, NULL, X, Y, &ev_tuned);
             times[r] = omp_get_wtime() - t0;
+            double c = cpu_seconds() - c0;
+            cpu_best = r == 0 || c < cpu_best ? c : cpu_best;
         }
         qsort(times, (size_t)reps, sizeof *times, cmp_double);
     }
@@ -140,7 +155,7 @@ int main(int argc, char **argv)
         }
     }
     int threads = omp_get_max_threads();
-    double gemm = dgemm_gflops(1500);
+    double gemm = do_tuned && do_ref ? dgemm_gflops(1500) : 0.0; /* not for --only runs */
     double best = do_tuned ? times[0] : 0.0, median = do_tuned ? times[reps / 2] : 0.0;
 
     printf("{\n  \"mesh\": \"%s\",\n  \"nv\": %d,\n  \"nt\": %d,\n  \"threads\": %d,\n", argv[1], nv, nt,
@@ -150,6 +165,7 @@ int main(int argc, char **argv)
     if (do_tuned) {
         printf("  \"tuned_s\": %.6f,\n  \"tuned_median_s\": %.6f,\n  \"tuned_first_call_s\": %.6f,\n",
                best, median, first);
+        printf("  \"tuned_cpu_s\": %.6f,\n", cpu_best);
         printf("  \"tuned_evals\": %lld,\n  \"tuned_evals_per_s\": %.4g,\n  \"tuned_gflops\": %.3f,\n",
                ev_tuned, ev_tuned / best, FLOPS_PER_EVAL * ev_tuned / best * 1e-9);
     }
@@ -160,7 +176,7 @@ int main(int argc, char **argv)
     }
     if (do_tuned && do_ref)
         printf("  \"speedup_vs_ref\": %.2f,\n  \"max_rel_diff_vs_ref\": %.3e,\n", t_ref / best, diff);
-    printf("  \"dgemm_n\": 1500,\n  \"dgemm_gflops\": %.2f\n}\n", gemm);
+    printf("  \"dgemm_n\": %d,\n  \"dgemm_gflops\": %.2f\n}\n", gemm > 0 ? 1500 : 0, gemm);
     free(X), free(Y), free(Xr), free(Yr), free(times), free(x), free(tri);
     return 0;
 }

@@ -31,6 +31,7 @@ typedef struct ds_params {
     double t_end;           /* end time; run stops earlier at equilibrium */
     double t_relax;         /* relaxation before stretching (0.05) */
     double strain_rate;     /* de/dt of the stretching stage */
+    int explicit_step;      /* 1: explicit Euler (--scheme explicit), 0: semi-implicit */
     /* output and execution */
     char out_dir[256];      /* default results/run */
     int threads;            /* 0 = OpenMP default */

@@ -51,8 +51,8 @@ void stokes_quad_defaults(stokes_quad_opts *o)
 
 /* A view of source points stored as seven arrays (x, y, z, wo, wnx, wny, wnz)
  * `stride` apart.  The weights carry the prefactors of Eq. friction_droplet:
- * wo = w / (8 pi eta A_j) multiplies O(r_i - r) and wn = -6 w n / (8 pi)
- * multiplies d_a d_b (d . wn) / r^5, with d = r - r_i. */
+ * a point adds wo O(r_i - r) to X_ij, wo = w / (8 pi eta A_j), and
+ * (d . wn) d_a d_b / r^5 to Y_ij, wn = -6 w n / (8 pi), d = r - r_i. */
 typedef struct point_soa {
     const double *x, *y, *z, *wo, *wnx, *wny, *wnz;
 } point_soa;
@@ -654,9 +654,13 @@ int stokes_assemble(int nv, const double *x, int nt, const int *tri, double eta,
                     const stokes_quad_opts *o, double *X, double *Y, long long *n_eval)
 {
     assembly as;
-    if (nv <= 0 || nt <= 0) {
-        if (n_eval)
-            *n_eval = 0;
+    if (n_eval)
+        *n_eval = 0;
+    if (nv <= 0)
+        return 0;
+    if (nt <= 0) { /* no surface: both operators vanish */
+        memset(X, 0, 9 * (size_t)nv * nv * sizeof *X);
+        memset(Y, 0, 9 * (size_t)nv * nv * sizeof *Y);
         return 0;
     }
     if (assembly_init(&as, nv, x, nt, tri, eta, o))

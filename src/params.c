@@ -267,6 +267,14 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         p->strain_rate = x;
         return check_range(o, v, x > 0.0, "> 0", err);
     }
+    if (strcmp(o, "--scheme") == 0) {
+        if (strcmp(v, "implicit") == 0 || strcmp(v, "explicit") == 0) {
+            p->explicit_step = strcmp(v, "explicit") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --scheme: unknown scheme '%s' (implicit, explicit)",
+                       v);
+    }
     if (strcmp(o, "--threads") == 0) {
         DS_TRY(parse_int(o, v, &p->threads, err));
         return check_range(o, v, p->threads >= 0 && p->threads <= THREADS_MAX,

@@ -100,6 +100,7 @@ static int load_droplet(const ds_params *p, int substrate, droplet_sim *s, ds_er
         mesh_free(&m);
         return rc;
     }
+    s->implicit = !p->explicit_step;
     if (substrate == SUBSTRATE_NONE) {
         /* the decay rate is the result: integrate it to second order */
         s->implicit = 0;

@@ -330,17 +330,25 @@ static void sphere_solutions(void)
     print_orders("rigid (1/2 + Y) u, 6 modes", nl, e_rig);
     print_orders("|sum_j Y_ij + I/2|", nl, e_sum);
     print_orders("rotations, C_d = -sum_j Y_ij", nl, e_rig_cd);
-    check(decreasing(nl, e_null) && e_null[nl - 1] < 1e-3, "single_layer_null_mode",
-          "relative |X (A n)| shrinks under refinement, %.2e on the finest", e_null[nl - 1]);
-    check(decreasing(nl, e_trans) && e_trans[nl - 1] < 1e-2, "translating_sphere",
-          "u = 2a/(3 eta) f: error shrinks, %.2e on the finest (order %.2f)", e_trans[nl - 1],
-          log2(e_trans[nl - 2] / e_trans[nl - 1]));
-    check(decreasing(nl, e_rot) && e_rot[nl - 1] < 1e-2, "rotating_sphere",
-          "u = a/(3 eta) Om x n: error shrinks, %.2e on the finest (order %.2f)", e_rot[nl - 1],
-          log2(e_rot[nl - 2] / e_rot[nl - 1]));
-    check(decreasing(nl, e_rig) && e_rig[nl - 1] < 0.1, "rigid_modes_annihilated",
-          "(1/2 + Y) on rigid modes: residual shrinks, %.2e on the finest (order %.2f); "
-          "|sum Y + I/2| = %.2e", e_rig[nl - 1], log2(e_rig[nl - 2] / e_rig[nl - 1]), e_sum[nl - 1]);
+    /* Expected orders: the flat-panel geometry error is O(h^2) for X (the
+     * load is represented exactly); the polyhedral solid angle at a vertex is
+     * 2 pi - O(h), so sum_j Y_ij = -1/2 I + O(h).  Each check asks for a
+     * monotone decrease, the observed order on the last refinement within
+     * 0.5 of the expected one, and a loose absolute bound. */
+    double o_null = log2(e_null[nl - 2] / e_null[nl - 1]);
+    double o_trans = log2(e_trans[nl - 2] / e_trans[nl - 1]);
+    double o_rot = log2(e_rot[nl - 2] / e_rot[nl - 1]);
+    double o_rig = log2(e_rig[nl - 2] / e_rig[nl - 1]);
+    check(decreasing(nl, e_null) && o_null > 1.5 && e_null[nl - 1] < 2e-3, "single_layer_null_mode",
+          "relative |X (A n)| shrinks under refinement: %.2e on the finest, order %.2f (> 1.5)",
+          e_null[nl - 1], o_null);
+    check(decreasing(nl, e_trans) && o_trans > 1.5 && e_trans[nl - 1] < 0.05, "translating_sphere",
+          "u = 2a/(3 eta) f: error %.2e on the finest, order %.2f (> 1.5)", e_trans[nl - 1], o_trans);
+    check(decreasing(nl, e_rot) && o_rot > 1.5 && e_rot[nl - 1] < 0.05, "rotating_sphere",
+          "u = a/(3 eta) Om x n: error %.2e on the finest, order %.2f (> 1.5)", e_rot[nl - 1], o_rot);
+    check(decreasing(nl, e_rig) && o_rig > 0.5 && e_rig[nl - 1] < 0.2, "rigid_modes_annihilated",
+          "(1/2 + Y) on rigid modes: residual %.2e on the finest, order %.2f (> 0.5); "
+          "|sum Y + I/2| = %.2e", e_rig[nl - 1], o_rig, e_sum[nl - 1]);
 }
 
 /* ---- tuned against reference ---- */
