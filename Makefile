@@ -7,6 +7,7 @@
 #   make bench      hyperfine benchmarks -> results/bench/
 #   make validate   long validations (convergence studies)
 #   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
+#   make clamped-table / speed-accuracy / figures   studies and figures -> results/
 #   make clean
 
 CC       ?= gcc
@@ -39,7 +40,8 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
-.PHONY: all run test asan bench validate meshes figures deps deps-bench clean
+.PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
+        clamped-table speed-accuracy
 .DELETE_ON_ERROR:
 
 all: bin/dropsheet $(TEST_BIN) $(BENCH_BIN)
@@ -100,6 +102,19 @@ bench: deps-bench
 validate: deps
 	@$(MAKE) --no-print-directory all
 	@DS_VALIDATE=1 sh tests/run_tests.sh $(BUILD)
+
+# Studies: each writes its table under results/ (minutes on 2 cores).
+clamped-table: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/clamped_table.sh coarse
+
+speed-accuracy: deps-bench
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/speed_accuracy.sh
+
+# Figures from those tables (gnuplot).
+figures: deps-bench
+	@sh scripts/figures.sh
 
 meshes:
 	@sh scripts/install-deps.sh meshes

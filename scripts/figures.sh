@@ -1,0 +1,41 @@
+#!/bin/sh
+# Figures from the tables the study targets write (make figures):
+#   results/figures/clamped_metrics.png   paper Fig. clamped_metrics (h_l, h_u, h, angles vs d)
+#   results/figures/speed_accuracy.png    error against time per step, every validated case
+set -eu
+mkdir -p results/figures
+if [ -f results/clamped/table_coarse.csv ]; then
+gnuplot <<'GP'
+set terminal pngcairo size 1200,900 font ",11"
+set output "results/figures/clamped_metrics.png"
+set datafile separator ","
+set multiplot layout 2,2 title "Clamped sheet, coarse meshes"
+set xlabel "d / R0"; set key left
+set ylabel "height"
+plot for [th in "60 90 120"] "< awk -F, -v t=".th." 'NR>1 && $2==t' results/clamped/table_coarse.csv" u 1:7 w lp t "h_l, ".th, \
+     for [th in "60 90 120"] "< awk -F, -v t=".th." 'NR>1 && $2==t' results/clamped/table_coarse.csv" u 1:8 w lp dt 2 t "h_u, ".th
+set ylabel "h = h_l + h_u"
+plot for [th in "60 90 120"] "< awk -F, -v t=".th." 'NR>1 && $2==t' results/clamped/table_coarse.csv" u 1:9 w lp t th." deg"
+set ylabel "angle (deg)"
+plot for [th in "60 90 120"] "< awk -F, -v t=".th." 'NR>1 && $2==t' results/clamped/table_coarse.csv" u 1:10 w lp t "theta_l, ".th, \
+     for [th in "60 90 120"] "< awk -F, -v t=".th." 'NR>1 && $2==t' results/clamped/table_coarse.csv" u 1:11 w lp dt 2 t "theta_u, ".th
+set ylabel "theta_l + theta_u (deg)"
+plot for [th in "60 90 120"] "< awk -F, -v t=".th." 'NR>1 && $2==t' results/clamped/table_coarse.csv" u 1:12 w lp t th." deg"
+unset multiplot
+GP
+fi
+if [ -f results/speed_accuracy.csv ]; then
+gnuplot <<'GP'
+set terminal pngcairo size 900,650 font ",11"
+set output "results/figures/speed_accuracy.png"
+set datafile separator ","
+set logscale xy; set grid
+set xlabel "wall time per step on 2 cores (s)"; set ylabel "relative error"
+set title "Speed against accuracy: error of a quantity with an exact answer"
+plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 7 t "free drop l=2 decay rate (sphere 1,2,3)", \
+     "" u 1:2:3 w labels offset 1,1 notitle, \
+     "< awk -F, 'NR>1 && $1==\"rigid-60-radius\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 5 t "rigid 60 deg contact radius (coarse, fine)", \
+     "" u 1:2:3 w labels offset 1,-1 notitle
+GP
+fi
+ls results/figures

@@ -1,0 +1,31 @@
+#!/bin/sh
+# Speed against accuracy (make speed-accuracy): for each mesh level, the
+# error of a quantity with an exact answer against the wall time of one
+# step of the enhanced system.
+#   free drop, l = 2 decay rate on sphere_1..3 (linear response)
+#   rigid substrate, 60 deg cap contact radius on the coarse and fine droplet
+# -> results/speed_accuracy.csv (case, mesh, unknowns, rel_error, s_per_step)
+set -u
+bin=${DROPSHEET:-./bin/dropsheet}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
+out=results/speed_accuracy.csv
+echo "case,mesh,dense_n,rel_error,s_per_step" > "$out.tmp"
+for k in 1 2 3; do
+  m=meshes/sphere_$k.msh
+  "$bin" run --protocol free-drop --mode 2 --amplitude 0.01 --drop-mesh $m --t-end 1e-6 --quiet --out "$tmp/fd$k"
+  e=$(num decay_rel_error "$tmp/fd$k/summary.json")
+  "$bin" bench --protocol free-drop --mode 2 --amplitude 0.01 --drop-mesh $m --steps 3 > "$tmp/b$k.json"
+  echo "free-drop-l2,sphere_$k,$(num dense_n "$tmp/b$k.json"),$e,$(num time_per_step_s "$tmp/b$k.json")" >> "$out.tmp"
+  tail -1 "$out.tmp"
+done
+for mesh in coarse fine; do
+  "$bin" run --protocol rigid --theta-eq 60 --mesh $mesh --t-end 3 --quiet --out "$tmp/r$mesh"
+  a=$(num contact_radius "$tmp/r$mesh/summary.json")
+  e=$(awk -v a=$a 'BEGIN { print (a - 1.276186) / 1.276186 }')
+  "$bin" bench --protocol rigid --mesh $mesh --steps 3 > "$tmp/br$mesh.json"
+  echo "rigid-60-radius,drop_$mesh,$(num dense_n "$tmp/br$mesh.json"),$e,$(num time_per_step_s "$tmp/br$mesh.json")" >> "$out.tmp"
+  tail -1 "$out.tmp"
+done
+mv "$out.tmp" "$out"
