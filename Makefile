@@ -41,7 +41,7 @@ LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
 .PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
-        clamped-table speed-accuracy
+        clamped-table speed-accuracy rigid-study
 .DELETE_ON_ERROR:
 
 all: bin/dropsheet $(TEST_BIN) $(BENCH_BIN)
@@ -107,6 +107,10 @@ validate: deps
 clamped-table: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/clamped_table.sh coarse
+
+rigid-study: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/rigid_study.sh
 
 speed-accuracy: deps-bench
 	@$(MAKE) --no-print-directory bin/dropsheet

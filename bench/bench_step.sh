@@ -7,7 +7,7 @@ set -eu
 bin=${DROPSHEET:-./bin/dropsheet}
 out=results/bench
 mkdir -p "$out"
-for proto in rigid; do
+for proto in rigid clamped; do
   for mesh in coarse fine; do
     steps=10; [ $mesh = fine ] && steps=3
     for thr in 1 2; do

@@ -28,3 +28,12 @@ for mesh in drop_coarse drop_fine; do
     echo "assembly $tag: $(tr -d '\n ' < "$out/assembly_${tag}_detail.json")"
   done
 done
+
+# ---- time per step of the dynamics (src/step.c), with its breakdown ----
+DROPSHEET=./bin/dropsheet sh bench/bench_step.sh
+
+# ---- one whole default scene (make run), wall time ----
+hyperfine --runs 1 --export-json "$out/make_run_default.json" \
+  "./bin/dropsheet run --protocol clamped --theta-eq 90 --thickness 0.02 --mesh coarse --quiet --out results/run" > /dev/null
+echo "default scene: $(sed -n 's/.*"mean": *\([0-9.]*\).*/\1/p' "$out/make_run_default.json" | head -1) s"
+sh bench/summarize.sh
