@@ -15,7 +15,10 @@ for t in "$build"/tests/test_*; do
   echo "   ($(( $(date +%s) - start )) s)"
   cat "$log" >> "$log.all"
 done
-for s in tests/*.sh; do
+scripts="tests/*.sh"
+# long or known-short validations only under make validate
+[ -n "${DS_VALIDATE:-}" ] && scripts="$scripts tests/validate/*.sh"
+for s in $scripts; do
   case "$s" in tests/run_tests.sh) continue ;; esac
   echo "== $(basename "$s")"
   if ! BUILD="$build" sh "$s" >"$log" 2>&1; then status=1; fi
