@@ -44,9 +44,11 @@ HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
         clamped-table speed-accuracy rigid-study
 .DELETE_ON_ERROR:
 
-all: bin/dropsheet $(TEST_BIN) $(BENCH_BIN)
+BIN      ?= bin/dropsheet
 
-bin/dropsheet: $(BUILD)/src/main.o $(LIB)
+all: $(BIN) $(TEST_BIN) $(BENCH_BIN)
+
+$(BIN): $(BUILD)/src/main.o $(LIB)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
 
@@ -91,9 +93,10 @@ test: deps
 	@sh tests/run_tests.sh $(BUILD)
 
 asan: deps
-	@$(MAKE) --no-print-directory BUILD=build-asan OPT=-O1 \
+	@$(MAKE) --no-print-directory BUILD=build-asan BIN=build-asan/dropsheet OPT=-O1 \
 	  SANITIZE="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" all
-	@ASAN_OPTIONS=detect_leaks=1 DS_TEST_QUICK=1 sh tests/run_tests.sh build-asan
+	@ASAN_OPTIONS=detect_leaks=1 DS_TEST_QUICK=1 DROPSHEET=build-asan/dropsheet \
+	  sh tests/run_tests.sh build-asan
 
 bench: deps-bench
 	@$(MAKE) --no-print-directory all

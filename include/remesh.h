@@ -19,11 +19,6 @@ typedef struct remesh_opts {
 
 void remesh_defaults(remesh_opts *o);
 
-/* Only the wetted base, in its tangent planes (cheap, every step): its
- * vertices barely move physically (slip friction), so without this the
- * contact line would overrun them. */
-void remesh_base(const mesh *m, double *x, const remesh_opts *o, double *work);
-
 /* Redistribute in place.  work: 6*nv doubles. */
 void remesh_droplet(const mesh *m, double *x, const remesh_opts *o, double *work);
 

@@ -46,6 +46,7 @@ typedef struct enhanced_system {
     double *b;        /* n */
     double *sol;      /* n */
     int *ipiv;        /* n */
+    double *gc, *gD;  /* n each: rank-one parts of the deflated X (work) */
     double rcond;     /* reciprocal condition number (inf-norm) of the last factored K */
     double t_assemble, t_factor; /* seconds spent in the last call */
 } enhanced_system;

@@ -14,25 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ---- small vector helpers ---- */
-
-static void vsub(const double *a, const double *b, double *c)
-{
-    c[0] = a[0] - b[0];
-    c[1] = a[1] - b[1];
-    c[2] = a[2] - b[2];
-}
-
-static void vcross(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static double vdot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static double vnorm(const double *a) { return sqrt(vdot(a, a)); }
+#include "vec3.h"
 
 /* (x1 - x0) x (x2 - x0) of triangle t: twice its area along its normal. */
 static void tri_cross(const mesh *m, const double *x, int t, double *c)

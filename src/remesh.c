@@ -85,18 +85,3 @@ void remesh_droplet(const mesh *m, double *x, const remesh_opts *o, double *work
         smooth_class(m, x, VTX_CAP, o->relax, nrm, xn);
     }
 }
-
-void remesh_base(const mesh *m, double *x, const remesh_opts *o, double *work)
-{
-    double *nrm = work, *xn = work + 3 * m->nv;
-    for (int sweep = 0; sweep < o->sweeps; sweep++) {
-        mesh_vertex_normals(m, x, nrm);
-        if (o->base_planar)
-            for (int i = 0; i < m->nv; i++)
-                if (m->vclass[i] == VTX_BASE) {
-                    nrm[3 * i] = nrm[3 * i + 1] = 0;
-                    nrm[3 * i + 2] = -1;
-                }
-        smooth_class(m, x, VTX_BASE, o->relax, nrm, xn);
-    }
-}

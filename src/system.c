@@ -76,6 +76,8 @@ void enhanced_system_free(enhanced_system *s)
     free(s->b);
     free(s->sol);
     free(s->ipiv);
+    free(s->gc);
+    free(s->gD);
     memset(s, 0, sizeof *s);
 }
 
@@ -87,11 +89,15 @@ static int ensure_size(enhanced_system *s, int n)
     free(s->b);
     free(s->sol);
     free(s->ipiv);
+    free(s->gc);
+    free(s->gD);
+    s->gc = malloc(sizeof(double) * (size_t)n);
+    s->gD = malloc(sizeof(double) * (size_t)n);
     s->K = malloc(sizeof(double) * (size_t)n * (size_t)n);
     s->b = malloc(sizeof(double) * (size_t)n);
     s->sol = malloc(sizeof(double) * (size_t)n);
     s->ipiv = malloc(sizeof(int) * (size_t)n);
-    if (!s->K || !s->b || !s->sol || !s->ipiv) {
+    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->gc || !s->gD) {
         s->n_cap = 0;
         return -1;
     }
@@ -135,13 +141,9 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
     double gF = 0;
     for (int k = 0; k < nu; k++)
         gF += ghat[k] * F[k];
-    double *gc = calloc((size_t)(m > 0 ? m : 1), sizeof(double));
-    double *gD = calloc((size_t)nu, sizeof(double)); /* (ghat^T D)_col */
-    if (!gc || !gD) {
-        free(gc);
-        free(gD);
-        return DS_FAIL(err, DS_ENUMERIC, "out of memory in enhanced_system_assemble");
-    }
+    double *gc = s->gc, *gD = s->gD; /* ghat . c_k and (ghat^T D)_col */
+    memset(gc, 0, sizeof(double) * (size_t)n);
+    memset(gD, 0, sizeof(double) * (size_t)n);
     for (int k = 0; k < m; k++)
         for (int p = c->start[k]; p < c->start[k + 1]; p++)
             gc[k] += ghat[c->idx[p]] * c->val[p];
@@ -214,8 +216,6 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
             Kr[c->idx[p]] += c->val[p];
         s->b[nu + k] = c->rate[k];
     }
-    free(gc);
-    free(gD);
     s->t_assemble = omp_get_wtime() - t0;
     return DS_OK;
 }

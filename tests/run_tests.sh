@@ -20,6 +20,10 @@ scripts="tests/*.sh"
 [ -n "${DS_VALIDATE:-}" ] && scripts="$scripts tests/validate/*.sh"
 for s in $scripts; do
   case "$s" in tests/run_tests.sh) continue ;; esac
+  # the long scene runs are left out of the quick (sanitizer) pass
+  if [ -n "${DS_TEST_QUICK:-}" ]; then
+    case "$s" in tests/rigid_caps.sh|tests/sheet_protocols.sh) echo "== $(basename "$s") (skipped in the quick pass)"; continue ;; esac
+  fi
   echo "== $(basename "$s")"
   if ! BUILD="$build" sh "$s" >"$log" 2>&1; then status=1; fi
   cat "$log"

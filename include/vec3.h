@@ -1,0 +1,28 @@
+/* vec3.h -- the small 3-vector helpers the geometry code shares. */
+#ifndef DS_VEC3_H
+#define DS_VEC3_H
+
+#include <math.h>
+
+static inline void vsub(const double *a, const double *b, double *c)
+{
+    c[0] = a[0] - b[0];
+    c[1] = a[1] - b[1];
+    c[2] = a[2] - b[2];
+}
+
+static inline void vcross(const double *a, const double *b, double *c)
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static inline double vdot(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline double vnorm(const double *a) { return sqrt(vdot(a, a)); }
+
+#endif
