@@ -31,7 +31,9 @@ echo "theta_eq,mesh,rate,rate_theory,rel_diff" > "$out/rates.csv"
 for mesh in coarse fine; do
   for th in 60 80 120; do
     d="$tmp/k$mesh$th"
-    "$bin" run --protocol rigid --theta-eq $th --mesh $mesh --dt 0.002 --t-end 1.5 --quiet --out "$d"
+    # long enough for the fit window (30 % .. 3 % of the deviation)
+    te=0.8; [ $th = 80 ] && te=0.4; [ $th = 120 ] && te=0.3
+    "$bin" run --protocol rigid --theta-eq $th --mesh $mesh --dt 0.002 --t-end $te --quiet --out "$d"
     k=$(num relax_rate "$d/summary.json"); set -- $(cap $th)
     kt=$(awk -v th=$th -v a=$1 'BEGIN { pi = atan2(0, -1); t = th * pi / 180; print 9 * (2 + cos(t)) * (t - sin(t) * cos(t)) / (2 * a) }')
     echo "$th,$mesh,$k,$kt,$(awk -v a=$k -v b=$kt 'BEGIN{print a/b-1}')" >> "$out/rates.csv"
