@@ -4,6 +4,7 @@
 # step of the enhanced system.
 #   free drop, l = 2 decay rate on sphere_1..3 (linear response)
 #   rigid substrate, 60 deg cap contact radius on the coarse and fine droplet
+#   (from results/rigid/caps.csv and results/bench/step_rigid_*_2t.json)
 # -> results/speed_accuracy.csv (case, mesh, unknowns, rel_error, s_per_step)
 set -u
 bin=${DROPSHEET:-./bin/dropsheet}
@@ -20,12 +21,15 @@ for k in 1 2 3; do
   echo "free-drop-l2,sphere_$k,$(num dense_n "$tmp/b$k.json"),$e,$(num time_per_step_s "$tmp/b$k.json")" >> "$out.tmp"
   tail -1 "$out.tmp"
 done
+# rigid 60 deg: the caps of make rigid-study and the step times of make bench
 for mesh in coarse fine; do
-  "$bin" run --protocol rigid --theta-eq 60 --mesh $mesh --t-end 3 --quiet --out "$tmp/r$mesh"
-  a=$(num contact_radius "$tmp/r$mesh/summary.json")
-  e=$(awk -v a=$a 'BEGIN { print (a - 1.276186) / 1.276186 }')
-  "$bin" bench --protocol rigid --mesh $mesh --steps 3 > "$tmp/br$mesh.json"
-  echo "rigid-60-radius,drop_$mesh,$(num dense_n "$tmp/br$mesh.json"),$e,$(num time_per_step_s "$tmp/br$mesh.json")" >> "$out.tmp"
-  tail -1 "$out.tmp"
+  e=$(awk -F, -v m=$mesh '$1 == 60 && $2 == m { print $10 }' results/rigid/caps.csv 2>/dev/null)
+  b=results/bench/step_rigid_${mesh}_2t.json
+  if [ -n "$e" ] && [ -f "$b" ]; then
+    echo "rigid-60-radius,drop_$mesh,$(num dense_n $b),$e,$(num time_per_step_s $b)" >> "$out.tmp"
+    tail -1 "$out.tmp"
+  else
+    echo "speed_accuracy: run make rigid-study and make bench first for the rigid points" >&2
+  fi
 done
 mv "$out.tmp" "$out"
