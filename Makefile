@@ -41,7 +41,7 @@ LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
 .PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
-        clamped-table speed-accuracy rigid-study
+        clamped-table speed-accuracy rigid-study isotropic-study
 .DELETE_ON_ERROR:
 
 BIN      ?= bin/dropsheet
@@ -110,6 +110,10 @@ validate: deps
 clamped-table: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/clamped_table.sh coarse
+
+isotropic-study: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/isotropic_study.sh
 
 rigid-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet

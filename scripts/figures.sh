@@ -38,4 +38,19 @@ plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2
      "" u 1:2:3 w labels offset 1,-1 notitle
 GP
 fi
+if [ -f results/isotropic/table.csv ]; then
+gnuplot <<'GP'
+set terminal pngcairo size 1300,450 font ",11"
+set output "results/figures/isotropic_stress_focal.png"
+set datafile separator ","
+set multiplot layout 1,3 title "Isotropic stretch, d = 0.02, Young angle 90 deg, coarse meshes"
+set xlabel "r"; set ylabel "T_{phiphi}"; set key top left; set grid
+plot for [e in "0 0.01 0.02 0.03 0.05"] "results/isotropic/e".e."/stress_profile.csv" u 1:3 every ::1 w lp t "e = ".e
+set ylabel "T_{rr}"
+plot for [e in "0 0.01 0.02 0.03 0.05"] "results/isotropic/e".e."/stress_profile.csv" u 1:2 every ::1 w lp t "e = ".e
+set xlabel "strain e"; set ylabel "focal length f / R0"
+plot "results/isotropic/table.csv" u 1:10 every ::1 w lp pt 7 t "lens maker, n = 1.46"
+unset multiplot
+GP
+fi
 ls results/figures
