@@ -28,9 +28,10 @@ if [ -f results/speed_accuracy.csv ]; then
 gnuplot <<'GP'
 set terminal pngcairo size 900,650 font ",11"
 set output "results/figures/speed_accuracy.png"
+set termoption noenhanced
 set datafile separator ","
 set logscale xy; set grid
-set xlabel "wall time per step on 2 cores (s)"; set ylabel "relative error"
+set xlabel "wall time per step on 2 cores (s); free drop: two solves (Heun)"; set ylabel "relative error"
 set title "Speed against accuracy: error of a quantity with an exact answer"
 plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 7 t "free drop l=2 decay rate (sphere 1,2,3)", \
      "" u 1:2:3 w labels offset 1,1 notitle, \

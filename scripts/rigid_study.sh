@@ -53,7 +53,7 @@ sweep() { # scheme mesh t_end dt...
   done
 }
 sweep explicit coarse 0.02 0.0001 0.0002 0.0004 0.0008 0.0016
-sweep explicit fine 0.004 0.00005 0.0001 0.0002 0.0004
+sweep explicit fine 0.012 0.0001 0.0002 0.0004 0.0008
 sweep implicit coarse 0.4 0.01 0.05 0.2 0.4
 sweep implicit fine 0.4 0.01 0.05 0.2
 echo "theta_eq,exit,converged,steps,t_final,a,a_exact,h,h_exact,theta_micro,theta_macro,min_angle" > "$out/extremes.csv"
