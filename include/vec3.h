@@ -25,4 +25,14 @@ static inline double vdot(const double *a, const double *b)
 
 static inline double vnorm(const double *a) { return sqrt(vdot(a, a)); }
 
+/* (x1 - x0) x (x2 - x0) of the triangle with vertex indices v[0..2] in the
+ * position array x: twice its area along its normal. */
+static inline void tri_cross_at(const int *v, const double *x, double *c)
+{
+    double e1[3], e2[3];
+    vsub(x + 3 * v[1], x + 3 * v[0], e1);
+    vsub(x + 3 * v[2], x + 3 * v[0], e2);
+    vcross(e1, e2, c);
+}
+
 #endif

@@ -17,11 +17,7 @@
 /* (x1 - x0) x (x2 - x0) of triangle t: twice its area along its normal. */
 static void tri_cross(const mesh *m, const double *x, int t, double *c)
 {
-    const int *v = m->tri + 3 * t;
-    double e1[3], e2[3];
-    vsub(x + 3 * v[1], x + 3 * v[0], e1);
-    vsub(x + 3 * v[2], x + 3 * v[0], e2);
-    vcross(e1, e2, c);
+    tri_cross_at(m->tri + 3 * t, x, c);
 }
 
 void mesh_tri_normals(const mesh *m, const double *x, double *n, double *area)
