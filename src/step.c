@@ -163,10 +163,10 @@ static int build_constraints(droplet_sim *s, ds_err *err)
     int nv = m->nv, n = 3 * nv;
     constraints *c = &s->cons;
     constraints_clear(c);
-    mesh_volume_gradient(m, s->x, s->work);
+    /* s->ghat holds grad V here (normalised after the constraints are built) */
     int fail = constraints_begin(c, 0.0) < 0;
     for (int k = 0; k < n && !fail; k++)
-        fail = constraints_push(c, k, s->work[k]);
+        fail = constraints_push(c, k, s->ghat[k]);
     if (s->substrate != SUBSTRATE_NONE) {
         /* the base stays on the substrate: no velocity along its normal
          * (the quasi-static sheet moves between steps, docs/model.md) */
@@ -264,10 +264,10 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
         base_vertex_normals(m, s->x, s->nbase);
         friction_substrate(s);
     }
-    DS_TRY(build_constraints(s, err));
-    /* deflation direction: the volume gradient (first constraint) */
-    double g2 = 0;
     mesh_volume_gradient(m, s->x, s->ghat);
+    DS_TRY(build_constraints(s, err));
+    /* deflation direction: the volume gradient (first constraint), unit */
+    double g2 = 0;
     for (int k = 0; k < n; k++)
         g2 += s->ghat[k] * s->ghat[k];
     g2 = 1.0 / sqrt(g2);
