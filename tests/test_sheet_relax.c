@@ -241,7 +241,9 @@ static void warm_started_relax_is_fast(int fine)
         n_fact += st.factorizations;
         worst = fmax(worst, st.residual / st.f_scale);
     }
-    check(t_sum / nstep < 1.0 && worst <= 1e-8, "warm_started_relax_is_fast",
+    /* timing is printed, not tested (shared machine): the check is that a
+     * warm start needs few Newton iterations and reaches the tolerance */
+    check(it_max <= 10 && worst <= 1e-8, "warm_started_relax_is_fast",
           "%s (nv %d, L blocks %d): cold stretch %d steps %.3f s; load on %d steps %.3f s "
           "(dz_c %.4f); %d warm steps: <= %d iterations, %d factorisations in all, %.4f s each, "
           "rel |f| <= %.1e",
