@@ -16,8 +16,8 @@ typedef struct sheet_contact {
     /* uniform bucket grid over the sheet's xy bounding box */
     int gx, gy;
     double x0, y0, hx, hy;
-    int *cell_start, *cell_tri;
-    int cell_cap;
+    int *cell_start, *cell_tri, *cell_fill; /* grid work, kept between calls */
+    int cell_cap;       /* capacity of cell_tri */
 } sheet_contact;
 
 int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err);

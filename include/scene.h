@@ -24,8 +24,9 @@ typedef struct scene_summary {
     double decay_rate_series; /* fit of the amplitude time series */
 } scene_summary;
 
-/* Length-weighted mean contact angle (degrees) of a droplet on a substrate. */
-double scene_mean_contact_angle(const droplet_sim *s);
+/* Length-weighted mean contact angle (degrees) of a droplet on a substrate,
+ * at the current positions (fills s->theta_cl and s->l_cl). */
+double scene_mean_contact_angle(droplet_sim *s);
 
 /* Fill the summary from the final state and the series (free-drop decay fit). */
 void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary *out);

@@ -33,6 +33,7 @@ void sheet_contact_free(sheet_contact *c)
     free(c->w);
     free(c->cell_start);
     free(c->cell_tri);
+    free(c->cell_fill);
     memset(c, 0, sizeof *c);
 }
 
@@ -46,20 +47,22 @@ static int build_grid(sheet_contact *c, const mesh *sh, const double *xs)
         ymin = fmin(ymin, xs[3 * i + 1]);
         ymax = fmax(ymax, xs[3 * i + 1]);
     }
+    /* the grid size depends on the triangle count only: allocate once */
     int g = (int)sqrt((double)sh->nt / 2.0) + 1;
+    if (!c->cell_start) {
+        c->cell_start = malloc(sizeof(int) * (size_t)(g * g + 1));
+        c->cell_fill = malloc(sizeof(int) * (size_t)(g * g));
+        if (!c->cell_start || !c->cell_fill)
+            return -1;
+    }
     c->gx = c->gy = g;
     c->x0 = xmin;
     c->y0 = ymin;
     c->hx = (xmax - xmin) / g * (1 + 1e-12) + 1e-300;
     c->hy = (ymax - ymin) / g * (1 + 1e-12) + 1e-300;
-    free(c->cell_start);
-    c->cell_start = calloc((size_t)(g * g + 1), sizeof(int));
-    if (!c->cell_start)
-        return -1;
+    memset(c->cell_start, 0, sizeof(int) * (size_t)(g * g + 1));
+    memset(c->cell_fill, 0, sizeof(int) * (size_t)(g * g));
     for (int pass = 0; pass < 2; pass++) {
-        int *fill = pass ? calloc((size_t)(g * g), sizeof(int)) : NULL;
-        if (pass && !fill)
-            return -1;
         for (int t = 0; t < sh->nt; t++) {
             double bx0 = INFINITY, bx1 = -INFINITY, by0 = INFINITY, by1 = -INFINITY;
             for (int k = 0; k < 3; k++) {
@@ -79,18 +82,21 @@ static int build_grid(sheet_contact *c, const mesh *sh, const double *xs)
                     if (!pass)
                         c->cell_start[cell + 1]++;
                     else
-                        c->cell_tri[c->cell_start[cell] + fill[cell]++] = t;
+                        c->cell_tri[c->cell_start[cell] + c->cell_fill[cell]++] = t;
                 }
         }
         if (!pass) {
             for (int q = 0; q < g * g; q++)
                 c->cell_start[q + 1] += c->cell_start[q];
-            free(c->cell_tri);
-            c->cell_tri = malloc(sizeof(int) * (size_t)(c->cell_start[g * g] + 1));
-            if (!c->cell_tri)
-                return -1;
+            int need = c->cell_start[g * g] + 1;
+            if (need > c->cell_cap) {
+                free(c->cell_tri);
+                c->cell_cap = 2 * need;
+                c->cell_tri = malloc(sizeof(int) * (size_t)c->cell_cap);
+                if (!c->cell_tri)
+                    return -1;
+            }
         }
-        free(fill);
     }
     return 0;
 }

@@ -78,7 +78,7 @@ static int write_frames(const droplet_sim *s, const char *dir, int frame, ds_err
 
 /* The observable that the series follows: the P_l amplitude for the free
  * drop, the mean contact angle for a droplet on a substrate. */
-static double observable(const droplet_sim *s)
+static double observable(droplet_sim *s)
 {
     if (s->substrate == SUBSTRATE_NONE)
         return freedrop_amplitude(&s->drop, s->x, s->p->mode_l);

@@ -13,23 +13,18 @@
 
 #define DEG (180.0 / M_PI)
 
-double scene_mean_contact_angle(const droplet_sim *s)
+double scene_mean_contact_angle(droplet_sim *s)
 {
     const mesh *m = &s->drop;
     if (m->ncl == 0)
         return NAN;
-    double *th = malloc(sizeof(double) * 2 * (size_t)m->ncl);
-    if (!th)
-        return NAN;
-    double *l = th + m->ncl;
-    contact_line_angles(m, &s->ce, s->x, th);
-    contact_line_lengths(m, s->x, l);
+    contact_line_angles(m, &s->ce, s->x, s->theta_cl);
+    contact_line_lengths(m, s->x, s->l_cl);
     double a = 0, w = 0;
     for (int k = 0; k < m->ncl; k++) {
-        a += th[k] * l[k];
-        w += l[k];
+        a += s->theta_cl[k] * s->l_cl[k];
+        w += s->l_cl[k];
     }
-    free(th);
     return a / w * DEG;
 }
 
