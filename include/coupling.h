@@ -18,6 +18,15 @@ typedef struct sheet_contact {
     double x0, y0, hx, hy;
     int *cell_start, *cell_tri, *cell_fill; /* grid work, kept between calls */
     int cell_cap;       /* capacity of cell_tri */
+    /* smooth transfer (rho > 0): moving least squares with a linear basis
+     * and the Wendland C2 kernel of radius rho over the sheet vertices, CSR
+     * per base vertex: sheet vertex, weight, xy gradient of the weight */
+    double rho;
+    int *sw_start, *sw_vtx, sw_cap;
+    double *sw_w, *sw_dw, *sw_tmp;
+    int vg;             /* vertex grid vg x vg of cell size >= rho */
+    double vx0, vy0, vh;
+    int *vcell_start, *vcell_v, *vcell_fill, vcell_cap, vnv;
 } sheet_contact;
 
 int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err);
@@ -28,9 +37,13 @@ void sheet_contact_free(sheet_contact *c);
 int sheet_contact_locate(sheet_contact *c, const mesh *drop, const double *xd, const mesh *sheet,
                          const double *xs, ds_err *err);
 
-/* Put the base vertices on the sheet: x_i = sum_k W_ik xs_k. */
-void sheet_contact_follow(const sheet_contact *c, const mesh *sheet, const double *xs,
-                          double *xd);
+/* Put the base vertices on the sheet after it moved from xs_old to xs:
+ * barycentric, x_i = sum_k W_ik xs_k; smooth, the height is the
+ * interpolated sheet height sum_k W_ik z_k and the in-plane position moves
+ * with the interpolated in-plane sheet displacement (the base is glued to
+ * the sheet material, Navier slip l_s = 1e-5). */
+void sheet_contact_follow(const sheet_contact *c, const mesh *sheet, const double *xs_old,
+                          const double *xs, double *xd);
 
 /* Forces on the sheet from forces on the base vertices: f_sh = W^T f
  * (fs 3*nv_sheet, overwritten). */
@@ -41,5 +54,13 @@ void sheet_contact_transfer(const sheet_contact *c, const mesh *sheet, const dou
  * droplet (into the sheet), from the base triangles only (3*nv, entries of
  * non-base vertices untouched). */
 void base_vertex_normals(const mesh *drop, const double *xd, double *n);
+
+/* Normal of the interpolated sheet surface z(x, y) = sum_k W_k(x, y) z_k
+ * at each base vertex (barycentric: the holding triangle's normal): the
+ * direction the base vertex may not move in.  n holds the droplet's base
+ * normals on entry, only to orient the result the same way (out of the
+ * droplet); 3*nv, non-base entries untouched. */
+void sheet_contact_normals(const sheet_contact *c, const mesh *sheet, const double *xs,
+                           double *n);
 
 #endif

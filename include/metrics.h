@@ -64,6 +64,12 @@ void contact_line_lengths(const mesh *m, const double *x, double *l);
 void contact_line_normals(const mesh *m, const contact_line_edges *ce, const double *x,
                           double *nu);
 
+/* Unit tangent of the cap at every contact-line vertex, perpendicular to
+ * the line and pointing up the cap (local quadratic fit, as
+ * contact_line_angles), and the unit line tangent t; 3*ncl each. */
+void contact_line_cap_tangents(const mesh *m, const contact_line_edges *ce, const double *x,
+                               double *uc, double *t);
+
 /* ---- circle fits to cross sections (metrics_fit.c) ---- */
 
 /* A circular arc fitted to points of one cross section, given in the chord

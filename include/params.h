@@ -32,6 +32,10 @@ typedef struct ds_params {
     double t_relax;         /* relaxation before stretching (0.05) */
     double strain_rate;     /* de/dt of the stretching stage */
     int explicit_step;      /* 1: explicit Euler (--scheme explicit), 0: semi-implicit */
+    int sheet_static;       /* 1: sheet relaxed to equilibrium every step
+                               (--sheet static); 0: implicit Euler of its friction */
+    double coupling_radius; /* droplet-sheet transfer radius in sheet edge lengths
+                               (--coupling-radius, 0: barycentric in one triangle) */
     /* output and execution */
     char out_dir[256];      /* default results/run */
     int threads;            /* 0 = OpenMP default */

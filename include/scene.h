@@ -13,6 +13,7 @@ typedef struct scene_summary {
     long steps;
     double t_final, wall_s, time_per_step_s;
     double h_l, h_u, h, theta_l_deg, theta_u_deg, theta_macro_deg, theta_micro_deg;
+    double theta_micro_base_deg; /* against the droplet's wetted base (inner side) */
     double contact_radius, aspect_ratio, dtheta_rel, focal_length;
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
     double max_energy_increase_remesh; /* over the tangential-redistribution steps */
@@ -28,8 +29,15 @@ typedef struct scene_summary {
  * at the current positions (fills s->theta_cl and s->l_cl). */
 double scene_mean_contact_angle(droplet_sim *s);
 
-/* Fill the summary from the final state and the series (free-drop decay fit). */
-void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary *out);
+/* Length-weighted mean angle (degrees) between the cap and the substrate's
+ * own surface at the contact line: the sheet's interpolated surface, the
+ * constraint plane of the base vertices (on a rigid plane the same as
+ * scene_mean_contact_angle).  Recomputes the base normals in s. */
+double scene_micro_angle_substrate(droplet_sim *s);
+
+/* Fill the summary from the final state and the series (free-drop decay fit).
+ * Recomputes the base normals and contact-line buffers in s. */
+void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out);
 
 /* summary.json into p->out_dir; failure (non-NULL) is recorded as "error". */
 int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_summary *sum,

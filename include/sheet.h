@@ -91,6 +91,7 @@ typedef struct sheet_relax_work {
     int factor_valid;  /* chol holds a factor that may be reused ... */
     unsigned char *frozen_factored; /* ... for this mask (3 nv) */
     double *n_ref;     /* 3 nt: reference triangle normals (fold check) */
+    const double *prox_c, *prox_x; /* implicit-Euler term of the running relaxation */
 } sheet_relax_work;
 
 typedef struct sheet_sim {
@@ -186,6 +187,11 @@ typedef struct sheet_relax_opts {
     int max_iter;      /* Newton iterations (chord steps included) */
     int reuse_factor;  /* try chord steps with the last factor first, also
                           the previous call's (same mask); 0: plain Newton */
+    /* implicit Euler of the sheet's own friction dynamics (NULL: static):
+     * adds sum_v (c_v / 2) |x_v - x_ref,v|^2, c_v = xi_sh A_v / dt, so the
+     * result solves xi_sh A (x - x_ref) / dt = f_sheet(x) + f_ext */
+    const double *prox_c; /* nv */
+    const double *prox_x; /* 3 nv */
 } sheet_relax_opts;
 
 typedef struct sheet_relax_stats {
@@ -204,7 +210,7 @@ typedef struct sheet_relax_stats {
     double wall_s;
 } sheet_relax_stats;
 
-/* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1. */
+/* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1, static (no prox). */
 sheet_relax_opts sheet_relax_opts_default(void);
 
 /* Bring the free components of s->x (not prescribed by s->fixed, not held

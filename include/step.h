@@ -51,6 +51,10 @@ typedef struct droplet_sim {
     sheet_sim *sheet;     /* owned when non-NULL */
     sheet_contact contact;
     double *fsheet;       /* 3 nv_sheet: forces of the droplet on the sheet */
+    double *xsheet_old;   /* 3 nv_sheet: sheet positions before the last relaxation */
+    double *sheet_prox;   /* nv_sheet: xi_sh A / dt of the implicit sheet step */
+    double *xsheet_sub;   /* 3 nv_sheet: start of the current sheet sub-step */
+    int sheet_substeps;   /* sub-steps the last sheet step needed */
     double sheet_energy;
     double t_sheet;       /* accumulated seconds in the sheet relaxation */
     int sheet_iterations; /* Newton iterations of the last relaxation */

@@ -15,7 +15,8 @@ int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err)
     c->vtx = malloc(sizeof(int) * (size_t)(c->nbase + 1));
     c->tri = malloc(sizeof(int) * (size_t)(c->nbase + 1));
     c->w = malloc(sizeof(double) * 3 * (size_t)(c->nbase + 1));
-    if (!c->vtx || !c->tri || !c->w) {
+    c->sw_start = calloc((size_t)(c->nbase + 1), sizeof(int));
+    if (!c->vtx || !c->tri || !c->w || !c->sw_start) {
         sheet_contact_free(c);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     }
@@ -34,19 +35,35 @@ void sheet_contact_free(sheet_contact *c)
     free(c->cell_start);
     free(c->cell_tri);
     free(c->cell_fill);
+    free(c->sw_start);
+    free(c->sw_vtx);
+    free(c->sw_w);
+    free(c->sw_dw);
+    free(c->sw_tmp);
+    free(c->vcell_start);
+    free(c->vcell_v);
+    free(c->vcell_fill);
     memset(c, 0, sizeof *c);
+}
+
+static void xy_bounds(const mesh *sh, const double *xs, double *xmin, double *xmax, double *ymin,
+                      double *ymax)
+{
+    *xmin = *ymin = INFINITY;
+    *xmax = *ymax = -INFINITY;
+    for (int i = 0; i < sh->nv; i++) {
+        *xmin = fmin(*xmin, xs[3 * i]);
+        *xmax = fmax(*xmax, xs[3 * i]);
+        *ymin = fmin(*ymin, xs[3 * i + 1]);
+        *ymax = fmax(*ymax, xs[3 * i + 1]);
+    }
 }
 
 /* Bucket the sheet triangles by their xy bounding boxes. */
 static int build_grid(sheet_contact *c, const mesh *sh, const double *xs)
 {
-    double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-    for (int i = 0; i < sh->nv; i++) {
-        xmin = fmin(xmin, xs[3 * i]);
-        xmax = fmax(xmax, xs[3 * i]);
-        ymin = fmin(ymin, xs[3 * i + 1]);
-        ymax = fmax(ymax, xs[3 * i + 1]);
-    }
+    double xmin, xmax, ymin, ymax;
+    xy_bounds(sh, xs, &xmin, &xmax, &ymin, &ymax);
     /* the grid size depends on the triangle count only: allocate once */
     int g = (int)sqrt((double)sh->nt / 2.0) + 1;
     if (!c->cell_start) {
@@ -101,6 +118,158 @@ static int build_grid(sheet_contact *c, const mesh *sh, const double *xs)
     return 0;
 }
 
+/* Bucket the sheet vertices by xy in cells of size >= rho. */
+static int build_vertex_grid(sheet_contact *c, const mesh *sh, const double *xs)
+{
+    double xmin, xmax, ymin, ymax;
+    xy_bounds(sh, xs, &xmin, &xmax, &ymin, &ymax);
+    double span = fmax(xmax - xmin, ymax - ymin);
+    int g = (int)(span / c->rho);
+    g = g < 1 ? 1 : (g > 512 ? 512 : g);
+    if (g * g > c->vcell_cap) {
+        free(c->vcell_start);
+        free(c->vcell_fill);
+        c->vcell_cap = g * g;
+        c->vcell_start = malloc(sizeof(int) * (size_t)(g * g + 1));
+        c->vcell_fill = malloc(sizeof(int) * (size_t)(g * g));
+        if (!c->vcell_start || !c->vcell_fill)
+            return -1;
+    }
+    if (sh->nv > c->vnv) {
+        free(c->vcell_v);
+        c->vnv = sh->nv;
+        c->vcell_v = malloc(sizeof(int) * (size_t)sh->nv);
+        if (!c->vcell_v)
+            return -1;
+    }
+    c->vg = g;
+    c->vx0 = xmin;
+    c->vy0 = ymin;
+    c->vh = span / g * (1 + 1e-12) + 1e-300;
+    memset(c->vcell_start, 0, sizeof(int) * (size_t)(g * g + 1));
+    memset(c->vcell_fill, 0, sizeof(int) * (size_t)(g * g));
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < sh->nv; i++) {
+            int ci = (int)((xs[3 * i] - xmin) / c->vh), cj = (int)((xs[3 * i + 1] - ymin) / c->vh);
+            ci = ci < g ? ci : g - 1;
+            cj = cj < g ? cj : g - 1;
+            int cell = cj * g + ci;
+            if (!pass)
+                c->vcell_start[cell + 1]++;
+            else
+                c->vcell_v[c->vcell_start[cell] + c->vcell_fill[cell]++] = i;
+        }
+        if (!pass)
+            for (int q = 0; q < g * g; q++)
+                c->vcell_start[q + 1] += c->vcell_start[q];
+    }
+    return 0;
+}
+
+static double wendland(double q)
+{
+    if (q >= 1)
+        return 0;
+    double om = 1 - q, om2 = om * om;
+    return om2 * om2 * (4 * q + 1);
+}
+
+/* Moving-least-squares shape functions with a linear basis at xy point p
+ * over the n neighbours nb (positions xs): N_k = phi_k b_k . M^-1 e_1 with
+ * b_k = (1, (x_k - p) / rho) and M = sum phi_k b_k b_k^T.  They reproduce
+ * linear fields exactly, and are C2 in p (Wendland C2 weights phi).
+ * Returns 0, or 1 if M is singular (fewer than three non-collinear
+ * neighbours in reach). */
+static int mls_shape(const double *p, int n, const int *nb, const double *xs, double rho,
+                     double *N)
+{
+    double M[6] = {0}; /* symmetric 3x3: 00 01 02 11 12 22 */
+    for (int k = 0; k < n; k++) {
+        double dx = (xs[3 * nb[k]] - p[0]) / rho, dy = (xs[3 * nb[k] + 1] - p[1]) / rho;
+        double phi = wendland(sqrt(dx * dx + dy * dy));
+        M[0] += phi, M[1] += phi * dx, M[2] += phi * dy;
+        M[3] += phi * dx * dx, M[4] += phi * dx * dy, M[5] += phi * dy * dy;
+    }
+    /* c = M^-1 e_1: the first column of the inverse, by cofactors */
+    double c0 = M[3] * M[5] - M[4] * M[4], c1 = M[2] * M[4] - M[1] * M[5],
+           c2 = M[1] * M[4] - M[2] * M[3];
+    double det = M[0] * c0 + M[1] * c1 + M[2] * c2;
+    if (!(fabs(det) > 1e-10 * M[0] * M[0] * M[0]))
+        return 1;
+    c0 /= det, c1 /= det, c2 /= det;
+    for (int k = 0; k < n; k++) {
+        double dx = (xs[3 * nb[k]] - p[0]) / rho, dy = (xs[3 * nb[k] + 1] - p[1]) / rho;
+        N[k] = wendland(sqrt(dx * dx + dy * dy)) * (c0 + c1 * dx + c2 * dy);
+    }
+    return 0;
+}
+
+/* Smooth transfer weights of every base vertex: the MLS shape functions
+ * of the sheet vertices within rho, and their xy gradients (central
+ * differences of the shape functions, step 1e-6 rho: ~1e-9 accurate). */
+static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
+{
+    int nnz = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        nnz = 0;
+        for (int k = 0; k < c->nbase; k++) {
+            const double *p = xd + 3 * c->vtx[k];
+            int ci = (int)floor((p[0] - c->vx0) / c->vh), cj = (int)floor((p[1] - c->vy0) / c->vh);
+            int q0 = nnz;
+            for (int j = cj - 1; j <= cj + 1; j++)
+                for (int i = ci - 1; i <= ci + 1; i++) {
+                    if (i < 0 || j < 0 || i >= c->vg || j >= c->vg)
+                        continue;
+                    int cell = j * c->vg + i;
+                    for (int m = c->vcell_start[cell]; m < c->vcell_start[cell + 1]; m++) {
+                        int v = c->vcell_v[m];
+                        double dx = p[0] - xs[3 * v], dy = p[1] - xs[3 * v + 1];
+                        if (dx * dx + dy * dy >= c->rho * c->rho)
+                            continue;
+                        if (pass)
+                            c->sw_vtx[nnz] = v;
+                        nnz++;
+                    }
+                }
+            if (!pass)
+                continue;
+            c->sw_start[k] = q0;
+            c->sw_start[k + 1] = nnz;
+            int n = nnz - q0;
+            const int *nb = c->sw_vtx + q0;
+            double *N = c->sw_w + q0, *G = c->sw_tmp;
+            double hstep = 1e-6 * c->rho, pp[2];
+            if (mls_shape(p, n, nb, xs, c->rho, N))
+                return 1;
+            for (int d = 0; d < 2; d++) {
+                pp[0] = p[0], pp[1] = p[1];
+                pp[d] += hstep;
+                if (mls_shape(pp, n, nb, xs, c->rho, G))
+                    return 1;
+                pp[d] -= 2 * hstep;
+                if (mls_shape(pp, n, nb, xs, c->rho, G + n))
+                    return 1;
+                for (int q = 0; q < n; q++)
+                    c->sw_dw[2 * (q0 + q) + d] = (G[q] - G[n + q]) / (2 * hstep);
+            }
+        }
+        if (!pass && nnz > c->sw_cap) {
+            free(c->sw_vtx);
+            free(c->sw_w);
+            free(c->sw_dw);
+            free(c->sw_tmp);
+            c->sw_cap = 2 * nnz;
+            c->sw_vtx = malloc(sizeof(int) * (size_t)c->sw_cap);
+            c->sw_w = malloc(sizeof(double) * (size_t)c->sw_cap);
+            c->sw_dw = malloc(2 * sizeof(double) * (size_t)c->sw_cap);
+            c->sw_tmp = malloc(2 * sizeof(double) * (size_t)c->sw_cap);
+            if (!c->sw_vtx || !c->sw_w || !c->sw_dw || !c->sw_tmp)
+                return -1;
+        }
+    }
+    return 0;
+}
+
 /* xy barycentric coordinates of point p in triangle t; 1 if inside. */
 static int bary_xy(const mesh *sh, const double *xs, int t, const double *p, double w[3])
 {
@@ -139,13 +308,38 @@ int sheet_contact_locate(sheet_contact *c, const mesh *drop, const double *xd, c
                            c->vtx[k], p[0], p[1]);
         c->tri[k] = found;
     }
+    if (c->rho > 0) {
+        if (build_vertex_grid(c, sheet, xs))
+            return DS_FAIL(err, DS_ENUMERIC, "out of memory locating the droplet on the sheet");
+        int rc = smooth_weights(c, xd, xs);
+        if (rc < 0)
+            return DS_FAIL(err, DS_ENUMERIC, "out of memory locating the droplet on the sheet");
+        if (rc > 0)
+            return DS_FAIL(err, DS_ENUMERIC,
+                           "a droplet base vertex has fewer than three sheet vertices in "
+                           "reach of the coupling radius %.3g (sheet torn or radius too small)",
+                           c->rho);
+    }
     return DS_OK;
 }
 
-void sheet_contact_follow(const sheet_contact *c, const mesh *sheet, const double *xs, double *xd)
+void sheet_contact_follow(const sheet_contact *c, const mesh *sheet, const double *xs_old,
+                          const double *xs, double *xd)
 {
     for (int k = 0; k < c->nbase; k++) {
         double *p = xd + 3 * c->vtx[k];
+        if (c->rho > 0) {
+            double z = 0;
+            for (int q = c->sw_start[k]; q < c->sw_start[k + 1]; q++) {
+                int j = c->sw_vtx[q];
+                double w = c->sw_w[q];
+                p[0] += w * (xs[3 * j] - xs_old[3 * j]);
+                p[1] += w * (xs[3 * j + 1] - xs_old[3 * j + 1]);
+                z += w * xs[3 * j + 2];
+            }
+            p[2] = z;
+            continue;
+        }
         const int *v = sheet->tri + 3 * c->tri[k];
         for (int a = 0; a < 3; a++)
             p[a] = c->w[3 * k] * xs[3 * v[0] + a] + c->w[3 * k + 1] * xs[3 * v[1] + a] +
@@ -159,10 +353,50 @@ void sheet_contact_transfer(const sheet_contact *c, const mesh *sheet, const dou
     memset(fs, 0, sizeof(double) * 3 * (size_t)sheet->nv);
     for (int k = 0; k < c->nbase; k++) {
         const double *f = fd + 3 * c->vtx[k];
+        if (c->rho > 0) {
+            for (int q = c->sw_start[k]; q < c->sw_start[k + 1]; q++)
+                for (int a = 0; a < 3; a++)
+                    fs[3 * c->sw_vtx[q] + a] += c->sw_w[q] * f[a];
+            continue;
+        }
         const int *v = sheet->tri + 3 * c->tri[k];
         for (int q = 0; q < 3; q++)
             for (int a = 0; a < 3; a++)
                 fs[3 * v[q] + a] += c->w[3 * k + q] * f[a];
+    }
+}
+
+void sheet_contact_normals(const sheet_contact *c, const mesh *sheet, const double *xs,
+                           double *n)
+{
+    for (int k = 0; k < c->nbase; k++) {
+        double N[3];
+        if (c->rho > 0) {
+            /* grad of z = sum w_k z_k: normal (dz/dx, dz/dy, -1) */
+            double gx = 0, gy = 0;
+            for (int q = c->sw_start[k]; q < c->sw_start[k + 1]; q++) {
+                double z = xs[3 * c->sw_vtx[q] + 2];
+                gx += c->sw_dw[2 * q] * z;
+                gy += c->sw_dw[2 * q + 1] * z;
+            }
+            N[0] = gx;
+            N[1] = gy;
+            N[2] = -1;
+        } else {
+            const int *v = sheet->tri + 3 * c->tri[k];
+            const double *a = xs + 3 * v[0], *b = xs + 3 * v[1], *d = xs + 3 * v[2];
+            double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            double e2[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+            N[0] = e1[1] * e2[2] - e1[2] * e2[1];
+            N[1] = e1[2] * e2[0] - e1[0] * e2[2];
+            N[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        }
+        double *p = n + 3 * c->vtx[k];
+        double l = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+        if (N[0] * p[0] + N[1] * p[1] + N[2] * p[2] < 0)
+            l = -l; /* keep the orientation of the droplet's base normal */
+        for (int q = 0; q < 3; q++)
+            p[q] = N[q] / l;
     }
 }
 

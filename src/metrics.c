@@ -403,6 +403,15 @@ void contact_line_normals(const mesh *m, const contact_line_edges *ce, const dou
     }
 }
 
+void contact_line_cap_tangents(const mesh *m, const contact_line_edges *ce, const double *x,
+                               double *uc, double *t)
+{
+    for (int k = 0; k < m->ncl; k++) {
+        line_tangent(m, x, k, t + 3 * k);
+        side_tangent(m, ce, x, k, 0, t + 3 * k, uc + 3 * k);
+    }
+}
+
 /* ---- the droplet measurements ---- */
 
 void metrics_opts_default(metrics_opts *o)

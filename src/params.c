@@ -29,6 +29,7 @@ void params_defaults(ds_params *p)
     p->strain = 0.0;
     p->lateral = LATERAL_CLAMPED;
     p->tension = 2.0;
+    p->coupling_radius = 1.25;
     p->mode_l = 2;
     p->amplitude = 0.05;
     p->fine = 0;
@@ -266,6 +267,20 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         DS_TRY(parse_double(o, v, &x, err));
         p->strain_rate = x;
         return check_range(o, v, x > 0.0, "> 0", err);
+    }
+    if (strcmp(o, "--sheet") == 0) {
+        if (strcmp(v, "implicit") == 0 || strcmp(v, "static") == 0) {
+            p->sheet_static = strcmp(v, "static") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --sheet: unknown sheet dynamics '%s' (implicit, static)",
+                       v);
+    }
+    if (strcmp(o, "--coupling-radius") == 0) {
+        DS_TRY(parse_double(o, v, &x, err));
+        p->coupling_radius = x;
+        return check_range(o, v, x == 0.0 || (x >= 1.0 && x <= 4.0),
+                           "0 (barycentric) or in [1, 4] sheet edge lengths", err);
     }
     if (strcmp(o, "--scheme") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "explicit") == 0) {

@@ -28,6 +28,53 @@ double scene_mean_contact_angle(droplet_sim *s)
     return a / w * DEG;
 }
 
+double scene_micro_angle_substrate(droplet_sim *s)
+{
+    const mesh *m = &s->drop;
+    if (m->ncl == 0 || s->substrate == SUBSTRATE_NONE)
+        return NAN;
+    base_vertex_normals(m, s->x, s->nbase);
+    if (s->sheet) {
+        ds_err err = {0};
+        if (sheet_contact_locate(&s->contact, m, s->x, &s->sheet->m, s->sheet->x, &err) != DS_OK)
+            return NAN;
+        sheet_contact_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
+    }
+    double *uc = malloc(sizeof(double) * 6 * (size_t)m->ncl);
+    if (!uc)
+        return NAN;
+    double *t = uc + 3 * m->ncl;
+    contact_line_cap_tangents(m, &s->ce, s->x, uc, t);
+    contact_line_lengths(m, s->x, s->l_cl);
+    double a = 0, wsum = 0;
+    for (int k = 0; k < m->ncl; k++) {
+        const double *nb = s->nbase + 3 * m->cl[k], *tk = t + 3 * k, *u = uc + 3 * k;
+        /* the substrate's tangent perpendicular to the line, into the drop */
+        double w[3] = {nb[1] * tk[2] - nb[2] * tk[1], nb[2] * tk[0] - nb[0] * tk[2],
+                       nb[0] * tk[1] - nb[1] * tk[0]};
+        const double *xc = s->x + 3 * m->cl[k];
+        double cx = 0, cy = 0;
+        for (int j = 0; j < m->ncl; j++) {
+            cx += s->x[3 * m->cl[j]] / m->ncl;
+            cy += s->x[3 * m->cl[j] + 1] / m->ncl;
+        }
+        if (w[0] * (cx - xc[0]) + w[1] * (cy - xc[1]) < 0)
+            for (int q = 0; q < 3; q++)
+                w[q] = -w[q];
+        double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                       u[0] * w[1] - u[1] * w[0]};
+        double ang = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
+                           u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+        /* the cap below the substrate plane: beyond 180 degrees */
+        if (u[0] * nb[0] + u[1] * nb[1] + u[2] * nb[2] > 0)
+            ang = 2 * M_PI - ang;
+        a += ang * s->l_cl[k];
+        wsum += s->l_cl[k];
+    }
+    free(uc);
+    return a / wsum * DEG;
+}
+
 /* Decay rate of the observable column: fit log|a| over the samples between
  * 0.3 and 2.5 e-folds of the theoretical rate (skips the start-up transient
  * of modes the mesh excites and the round-off floor). */
@@ -79,7 +126,7 @@ static double fit_relaxation(const csv_table *series)
     return rate;
 }
 
-void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary *out)
+void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
 {
     memset(out, 0, sizeof *out);
     const mesh *m = &s->drop;
@@ -93,6 +140,7 @@ void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary 
     double nan = NAN;
     out->h_l = out->h_u = out->h = out->theta_l_deg = out->theta_u_deg = nan;
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
+    out->theta_micro_base_deg = nan;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
     out->decay_rate = out->decay_rate_theory = out->decay_rel_error = nan;
     out->decay_rate_series = nan;
@@ -115,7 +163,8 @@ void scene_measure(const droplet_sim *s, const csv_table *series, scene_summary 
     out->theta_l_deg = mt.theta_l * DEG;
     out->theta_u_deg = mt.theta_u * DEG;
     out->theta_macro_deg = mt.theta_macro * DEG;
-    out->theta_micro_deg = mt.theta_micro * DEG;
+    out->theta_micro_base_deg = mt.theta_micro * DEG;
+    out->theta_micro_deg = scene_micro_angle_substrate(s);
     out->contact_radius = mt.contact_radius;
     out->aspect_ratio = mt.aspect_ratio;
     out->dtheta_rel = mt.dtheta_rel;
@@ -148,6 +197,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "theta_u_deg", sum->theta_u_deg);
     out_json_num(&j, "theta_macro_deg", sum->theta_macro_deg);
     out_json_num(&j, "theta_micro_deg", sum->theta_micro_deg);
+    out_json_num(&j, "theta_micro_base_deg", sum->theta_micro_base_deg);
     out_json_num(&j, "contact_radius", sum->contact_radius);
     out_json_num(&j, "aspect_ratio", sum->aspect_ratio);
     out_json_num(&j, "dtheta_rel", sum->dtheta_rel);

@@ -54,7 +54,8 @@ static double assemble_newton_matrix(sheet_sim *s, const double *x, double mu)
     for (int v = 0; v < s->nv; v++) {
         double *D = sheet_chol_diag(&w->chol, v);
         for (int c = 0; c < 3; c++) {
-            D[4 * c] = w->frozen[3 * v + c] ? 1.0 : D[4 * c] + mu;
+            double c_prox = w->prox_c ? w->prox_c[v] : 0.0;
+            D[4 * c] = w->frozen[3 * v + c] ? 1.0 : D[4 * c] + mu + c_prox;
             dmax = fmax(dmax, D[4 * c]);
         }
     }
@@ -149,7 +150,7 @@ int sheet_relax_work_init(sheet_sim *s, ds_err *err)
 
 sheet_relax_opts sheet_relax_opts_default(void)
 {
-    sheet_relax_opts o = {1e-8, 0.0, 100, 1};
+    sheet_relax_opts o = {1e-8, 0.0, 100, 1, NULL, NULL};
     return o;
 }
 
@@ -164,6 +165,14 @@ static double total_energy(sheet_sim *s, const double *x, const double *f_ext, d
         for (int i = 0; i < 3 * s->nv; i++)
             if (!s->rw.frozen[i])
                 E -= f_ext[i] * x[i];
+    const double *pc = s->rw.prox_c, *px = s->rw.prox_x;
+    if (pc)
+        for (int i = 0; i < 3 * s->nv; i++)
+            if (!s->rw.frozen[i]) {
+                double d = x[i] - px[i];
+                E += 0.5 * pc[i / 3] * d * d;
+                f[i] -= pc[i / 3] * d;
+            }
     return E;
 }
 
@@ -300,6 +309,8 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
     const size_t n3 = (size_t)3 * s->nv;
     for (size_t i = 0; i < n3; i++)
         w->frozen[i] = s->fixed[i] || (hold && hold[i]);
+    w->prox_c = o.prox_x ? o.prox_c : NULL;
+    w->prox_x = o.prox_x;
     double Es, E = total_energy(s, s->x, f_ext, w->f, &Es);
     st.energy_start = E;
     int rc = DS_OK;
@@ -338,6 +349,7 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
         }
         st.iterations++;
     }
+    w->prox_c = w->prox_x = NULL;
     st.energy = E;
     if (st.iterations == 0)
         st.max_energy_rise = 0.0;

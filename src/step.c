@@ -25,7 +25,21 @@ static int sheet_setup(droplet_sim *s, ds_err *err)
     s->fsheet = calloc(3 * (size_t)s->sheet->nv, sizeof(double));
     if (!s->fsheet)
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    s->xsheet_old = malloc(sizeof(double) * 3 * (size_t)s->sheet->nv);
+    s->sheet_prox = malloc(sizeof(double) * (size_t)s->sheet->nv);
+    s->xsheet_sub = malloc(sizeof(double) * 3 * (size_t)s->sheet->nv);
+    if (!s->xsheet_old || !s->sheet_prox || !s->xsheet_sub)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     DS_TRY(sheet_contact_init(&s->contact, &s->drop, err));
+    /* transfer radius in mean edge lengths of the sheet (docs/model.md) */
+    const mesh *sm = &s->sheet->m;
+    double hsum = 0;
+    for (int e = 0; e < sm->ne; e++) {
+        const double *a = s->sheet->x + 3 * sm->edge[2 * e], *b = s->sheet->x + 3 * sm->edge[2 * e + 1];
+        hsum += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
+    }
+    s->contact.rho = s->p->coupling_radius * hsum / (sm->ne > 0 ? sm->ne : 1);
     return sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err);
 }
 
@@ -121,6 +135,9 @@ void droplet_sim_free(droplet_sim *s)
         sheet_contact_free(&s->contact);
     }
     free(s->fsheet);
+    free(s->xsheet_old);
+    free(s->sheet_prox);
+    free(s->xsheet_sub);
     free(s->nbase);
     constraints_free(&s->cons);
     enhanced_system_free(&s->es);
@@ -215,14 +232,49 @@ static void friction_substrate(droplet_sim *s)
     contact_line_lengths(m, s->x, s->l_cl);
     contact_line_normals(m, &s->ce, s->x, s->nu_cl);
     for (int k = 0; k < m->ncl; k++) {
+        /* the line moves in the constraint plane: nu within it */
+        double *nu = s->nu_cl + 3 * k;
+        const double *nb = s->nbase + 3 * m->cl[k];
+        double d = nu[0] * nb[0] + nu[1] * nb[1] + nu[2] * nb[2];
+        double l = 0;
+        for (int a = 0; a < 3; a++) {
+            nu[a] -= d * nb[a];
+            l += nu[a] * nu[a];
+        }
+        l = 1.0 / sqrt(l);
+        for (int a = 0; a < 3; a++)
+            nu[a] *= l;
+    }
+    /* wetted (base) share of the contact-line vertices' dual areas */
+    for (int k = 0; k < m->ncl; k++)
+        s->work[m->cl[k]] = 0;
+    for (int t = 0; t < m->nt; t++)
+        if (m->tri_tag[t] == MESH_TAG_BASE) {
+            const int *v = m->tri + 3 * t;
+            const double *a = s->x + 3 * v[0], *b = s->x + 3 * v[1], *c = s->x + 3 * v[2];
+            double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+            double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                           e1[0] * e2[1] - e1[1] * e2[0]};
+            double a3 = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]) / 6.0;
+            for (int q = 0; q < 3; q++)
+                if (m->vclass[v[q]] == VTX_CONTACT)
+                    s->work[v[q]] += a3;
+        }
+    for (int k = 0; k < m->ncl; k++) {
         double th = s->theta_cl[k];
         double mk = 2.0 * p->eta * p->log_zeta_ls * s->l_cl[k] * sin(th) * sin(th) /
                     (th - sin(th) * cos(th));
-        const double *nu = s->nu_cl + 3 * k;
+        /* along the line the liquid slips on the substrate like the rest
+         * of the wetted base: Navier slip on t = nb x nu (docs/model.md) */
+        double q = p->eta / p->slip_length * s->work[m->cl[k]];
+        const double *nu = s->nu_cl + 3 * k, *nb = s->nbase + 3 * m->cl[k];
+        double t[3] = {nb[1] * nu[2] - nb[2] * nu[1], nb[2] * nu[0] - nb[0] * nu[2],
+                       nb[0] * nu[1] - nb[1] * nu[0]};
         double *Dk = s->D + 9 * m->cl[k];
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++)
-                Dk[3 * a + b] = mk * nu[a] * nu[b];
+                Dk[3 * a + b] = mk * nu[a] * nu[b] + q * t[a] * t[b];
     }
 }
 
@@ -262,6 +314,11 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
     droplet_capillary_force(m, s->x, s->cos_theta_eq, s->F, s->work);
     if (s->substrate != SUBSTRATE_NONE) {
         base_vertex_normals(m, s->x, s->nbase);
+        if (s->sheet) {
+            /* the base vertices may not move off the (interpolated) sheet */
+            DS_TRY(sheet_contact_locate(&s->contact, m, s->x, &s->sheet->m, s->sheet->x, err));
+            sheet_contact_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
+        }
         friction_substrate(s);
     }
     mesh_volume_gradient(m, s->x, s->ghat);
@@ -375,6 +432,56 @@ static int check_state(droplet_sim *s, const double *xold, ds_err *err)
  * the contact multipliers) to the sheet through W^T, apply the protocol's
  * strain at t + dt, relax the sheet to equilibrium and put the base back
  * on it through W. */
+/* Move the sheet over the step [t, t + dt] under the droplet's forces
+ * s->fsheet (constant over the step), from s->xsheet_old.  Static: relax
+ * to equilibrium at the strain of t + dt.  Implicit (default): backward
+ * Euler of xi_sh A dx/dt = f_sheet + f_drop; when Newton does not converge
+ * within SHEET_SUB_ITER iterations (a slack sheet far from equilibrium),
+ * the step is redone in 4, 16, ... sub-steps, each better conditioned by
+ * its larger friction term xi_sh A / (dt / n). */
+#define SHEET_SUB_ITER 60
+#define SHEET_SUB_MAX 256
+static int sheet_advance(droplet_sim *s, ds_err *err)
+{
+    sheet_sim *sh = s->sheet;
+    const size_t n3 = 3 * (size_t)sh->nv;
+    double t0 = s->t, dt = s->dt_last;
+    sheet_relax_opts ro = sheet_relax_opts_default();
+    sheet_relax_stats st;
+    if (s->p->sheet_static) {
+        sheet_set_strain(sh, sheet_strain_at(s->p, t0 + dt));
+        DS_TRY(sheet_relax(sh, NULL, s->fsheet, &ro, &st, err));
+        s->sheet_iterations = st.iterations;
+        s->sheet_substeps = 1;
+        return DS_OK;
+    }
+    ro.max_iter = SHEET_SUB_ITER;
+    ro.rtol = 1e-7;
+    ro.prox_c = s->sheet_prox;
+    ro.prox_x = s->xsheet_sub;
+    int rc = DS_OK;
+    for (int nsub = 1; nsub <= SHEET_SUB_MAX; nsub *= 4) {
+        memcpy(sh->x, s->xsheet_old, sizeof(double) * n3);
+        for (int v = 0; v < sh->nv; v++)
+            s->sheet_prox[v] = sh->friction[v] * nsub / dt;
+        int iters = 0;
+        rc = DS_OK;
+        for (int j = 1; j <= nsub && rc == DS_OK; j++) {
+            memcpy(s->xsheet_sub, sh->x, sizeof(double) * n3);
+            sheet_set_strain(sh, sheet_strain_at(s->p, t0 + dt * j / nsub));
+            rc = sheet_relax(sh, NULL, s->fsheet, &ro, &st, err);
+            iters += st.iterations;
+        }
+        if (rc == DS_OK) {
+            s->sheet_iterations = iters;
+            s->sheet_substeps = nsub;
+            return DS_OK;
+        }
+    }
+    memcpy(sh->x, s->xsheet_old, sizeof(double) * n3); /* the last good state */
+    return rc;
+}
+
 static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
 {
     const mesh *m = &s->drop;
@@ -387,12 +494,9 @@ static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
             s->u1[3 * i + a] =
                 is_base(m, i) ? s->F[3 * i + a] + s->pressure * s->work[3 * i + a] : 0.0;
     sheet_contact_transfer(&s->contact, &sh->m, s->u1, s->fsheet);
-    sheet_set_strain(sh, sheet_strain_at(s->p, s->t + s->dt_last));
-    sheet_relax_opts ro = sheet_relax_opts_default();
-    sheet_relax_stats st;
-    DS_TRY(sheet_relax(sh, NULL, s->fsheet, &ro, &st, err));
-    s->sheet_iterations = st.iterations;
-    sheet_contact_follow(&s->contact, &sh->m, sh->x, s->x);
+    memcpy(s->xsheet_old, sh->x, sizeof(double) * 3 * (size_t)sh->nv);
+    DS_TRY(sheet_advance(s, err));
+    sheet_contact_follow(&s->contact, &sh->m, s->xsheet_old, sh->x, s->x);
     sheet_energy_forces(sh, sh->x, s->fsheet, &s->sheet_energy);
     return DS_OK;
 }

@@ -1,0 +1,184 @@
+/* test_coupling.c -- the droplet-sheet transfer of src/coupling.c on the
+ * coarse meshes: the smooth (moving least squares) weights are a partition of
+ * unity (MLS, linear basis), the interpolated surface's normal is the gradient of the
+ * interpolated height (central differences), velocities out through W and
+ * forces back through W^T conserve power, and a flat tilted sheet is
+ * reproduced exactly (height and normal) by both the barycentric and the
+ * smooth transfer. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "coupling.h"
+#include "mesh.h"
+#include "testutil.h"
+
+static double urand(unsigned *s)
+{
+    *s = *s * 1664525u + 1013904223u;
+    return (*s >> 8) / 16777216.0;
+}
+
+/* Interpolated height at droplet point p (located afresh). */
+static double height_at(sheet_contact *c, mesh *drop, double *xd, int k, const double *p,
+                        const mesh *sh, const double *xs)
+{
+    double keep[3];
+    double *q = xd + 3 * c->vtx[k];
+    memcpy(keep, q, sizeof keep);
+    q[0] = p[0];
+    q[1] = p[1];
+    ds_err err = {0};
+    double z = NAN;
+    if (sheet_contact_locate(c, drop, xd, sh, xs, &err) == DS_OK) {
+        double *xcopy = malloc(sizeof(double) * 3 * (size_t)drop->nv);
+        memcpy(xcopy, xd, sizeof(double) * 3 * (size_t)drop->nv);
+        sheet_contact_follow(c, sh, xs, xs, xcopy);
+        z = xcopy[3 * c->vtx[k] + 2];
+        free(xcopy);
+    }
+    memcpy(q, keep, sizeof keep);
+    return z;
+}
+
+static void run(double rho_edges, mesh *drop, mesh *sh)
+{
+    char tag[32];
+    snprintf(tag, sizeof tag, rho_edges > 0 ? "smooth%.2g" : "barycentric", rho_edges);
+    int nvs = sh->nv, nvd = drop->nv;
+    double *xs = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *xd = malloc(sizeof(double) * 3 * (size_t)nvd);
+    memcpy(xs, sh->x0, sizeof(double) * 3 * (size_t)nvs);
+    memcpy(xd, drop->x0, sizeof(double) * 3 * (size_t)nvd);
+    double hsum = 0;
+    for (int e = 0; e < sh->ne; e++) {
+        const double *a = xs + 3 * sh->edge[2 * e], *b = xs + 3 * sh->edge[2 * e + 1];
+        hsum += hypot(a[0] - b[0], a[1] - b[1]);
+    }
+    sheet_contact c;
+    ds_err err = {0};
+    sheet_contact_init(&c, drop, &err);
+    c.rho = rho_edges * hsum / sh->ne;
+
+    /* a tilted plane z = 0.1 x - 0.05 y + 0.02 */
+    for (int v = 0; v < nvs; v++)
+        xs[3 * v + 2] = 0.1 * xs[3 * v] - 0.05 * xs[3 * v + 1] + 0.02;
+    int ok = sheet_contact_locate(&c, drop, xd, sh, xs, &err) == DS_OK;
+    double *xf = malloc(sizeof(double) * 3 * (size_t)nvd), *nb = malloc(sizeof(double) * 3 * (size_t)nvd);
+    memcpy(xf, xd, sizeof(double) * 3 * (size_t)nvd);
+    sheet_contact_follow(&c, sh, xs, xs, xf);
+    for (int i = 0; i < 3 * nvd; i++)
+        nb[i] = (i % 3 == 2) ? -1.0 : 0.0;
+    sheet_contact_normals(&c, sh, xs, nb);
+    double ez = 0, en = 0, nexact[3] = {0.1, -0.05, -1.0};
+    double nl = sqrt(0.01 + 0.0025 + 1.0);
+    for (int k = 0; k < c.nbase; k++) {
+        const double *p = xf + 3 * c.vtx[k], *n = nb + 3 * c.vtx[k];
+        ez = fmax(ez, fabs(p[2] - (0.1 * p[0] - 0.05 * p[1] + 0.02)));
+        for (int a = 0; a < 3; a++)
+            en = fmax(en, fabs(n[a] - nexact[a] / nl));
+    }
+    double tol_plane = rho_edges > 0 ? 1e-8 : 1e-13; /* MLS: difference-quotient gradient */
+    check(ok && ez < 1e-13, "coupling_plane_height", "%s: max |z - plane| = %.2e", tag, ez);
+    check(ok && en < tol_plane, "coupling_plane_normal", "%s: max |n - n_plane| = %.2e", tag, en);
+
+    /* a random smooth bump: partition of unity, gradient vs central differences */
+    unsigned seed = 7;
+    for (int v = 0; v < nvs; v++) {
+        const double *p = sh->x0 + 3 * v;
+        xs[3 * v] = p[0] + 0.01 * (urand(&seed) - 0.5);
+        xs[3 * v + 1] = p[1] + 0.01 * (urand(&seed) - 0.5);
+        xs[3 * v + 2] = 0.2 * exp(-(p[0] * p[0] + p[1] * p[1])) + 0.01 * (urand(&seed) - 0.5);
+    }
+    sheet_contact_locate(&c, drop, xd, sh, xs, &err);
+    double pu = 0;
+    if (c.rho > 0)
+        for (int k = 0; k < c.nbase; k++) {
+            double sw = 0, sdx = 0, sdy = 0;
+            for (int q = c.sw_start[k]; q < c.sw_start[k + 1]; q++) {
+                sw += c.sw_w[q];
+                sdx += c.sw_dw[2 * q];
+                sdy += c.sw_dw[2 * q + 1];
+            }
+            pu = fmax(pu, fmax(fabs(sw - 1), fmax(fabs(sdx), fabs(sdy))));
+        }
+    if (c.rho > 0)
+        check(pu < 1e-8, "coupling_partition_of_unity", "%s: max |sum w - 1|, |sum grad w| = %.2e (gradient by difference quotients)",
+              tag, pu);
+    for (int i = 0; i < 3 * nvd; i++)
+        nb[i] = (i % 3 == 2) ? -1.0 : 0.0;
+    sheet_contact_normals(&c, sh, xs, nb);
+    double eg = 0;
+    int tested = 0;
+    for (int k = 0; k < c.nbase && c.rho > 0; k += 7) {
+        const double *p0 = xd + 3 * c.vtx[k];
+        double hstep = 1e-6, p[2];
+        p[0] = p0[0] + hstep, p[1] = p0[1];
+        double zxp = height_at(&c, drop, xd, k, p, sh, xs);
+        p[0] = p0[0] - hstep;
+        double zxm = height_at(&c, drop, xd, k, p, sh, xs);
+        p[0] = p0[0], p[1] = p0[1] + hstep;
+        double zyp = height_at(&c, drop, xd, k, p, sh, xs);
+        p[1] = p0[1] - hstep;
+        double zym = height_at(&c, drop, xd, k, p, sh, xs);
+        double gx = (zxp - zxm) / (2 * hstep), gy = (zyp - zym) / (2 * hstep);
+        double l = sqrt(gx * gx + gy * gy + 1);
+        const double *n = nb + 3 * c.vtx[k];
+        eg = fmax(eg, fmax(fabs(n[0] - gx / l), fabs(n[1] - gy / l)));
+        tested++;
+    }
+    sheet_contact_locate(&c, drop, xd, sh, xs, &err);
+    if (c.rho > 0)
+        check(tested > 5 && eg < 1e-7, "coupling_normal_is_height_gradient",
+              "%s: %d points, max |n - grad z / |.|| = %.2e (central differences, h = 1e-6)", tag,
+              tested, eg);
+
+    /* power: f . (W v) = (W^T f) . v for random f, v */
+    double *v = malloc(sizeof(double) * 3 * (size_t)nvs), *fs = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *fd = calloc(3 * (size_t)nvd, sizeof(double)), *vd = malloc(sizeof(double) * 3 * (size_t)nvd);
+    for (int i = 0; i < 3 * nvs; i++)
+        v[i] = urand(&seed) - 0.5;
+    for (int k = 0; k < c.nbase; k++)
+        for (int a = 0; a < 3; a++)
+            fd[3 * c.vtx[k] + a] = urand(&seed) - 0.5;
+    /* W v: the follow of a pure displacement v from positions xs - v */
+    double *xs0 = malloc(sizeof(double) * 3 * (size_t)nvs);
+    for (int i = 0; i < 3 * nvs; i++)
+        xs0[i] = 0.0;
+    memset(vd, 0, sizeof(double) * 3 * (size_t)nvd);
+    if (c.rho > 0) {
+        /* in-plane: increment; height: W z, so use v as the new heights */
+        sheet_contact_follow(&c, sh, xs0, v, vd);
+    } else {
+        sheet_contact_follow(&c, sh, xs0, v, vd);
+    }
+    sheet_contact_transfer(&c, sh, fd, fs);
+    double p1 = 0, p2 = 0;
+    for (int k = 0; k < c.nbase; k++)
+        for (int a = 0; a < 3; a++)
+            p1 += fd[3 * c.vtx[k] + a] * vd[3 * c.vtx[k] + a];
+    for (int i = 0; i < 3 * nvs; i++)
+        p2 += fs[i] * v[i];
+    check(fabs(p1 - p2) < 1e-12 * (fabs(p1) + 1), "coupling_power_conserved",
+          "%s: f.(W v) = %.15f, (W^T f).v = %.15f", tag, p1, p2);
+
+    free(v), free(fs), free(fd), free(vd), free(xs0), free(xf), free(nb), free(xs), free(xd);
+    sheet_contact_free(&c);
+}
+
+int main(void)
+{
+    mesh drop, sh;
+    ds_err err = {0};
+    if (mesh_read_msh("meshes/drop_coarse.msh", MESH_DROPLET, &drop, &err) != DS_OK ||
+        mesh_read_msh("meshes/sheet_coarse.msh", MESH_SHEET, &sh, &err) != DS_OK) {
+        check(0, "coupling_meshes", "%s", err.msg);
+        return test_summary();
+    }
+    run(0.0, &drop, &sh);
+    run(1.25, &drop, &sh);
+    run(2.0, &drop, &sh);
+    mesh_free(&drop);
+    mesh_free(&sh);
+    return test_summary();
+}
