@@ -7,7 +7,8 @@
 #   make bench      hyperfine benchmarks -> results/bench/
 #   make validate   long validations (convergence studies)
 #   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
-#   make clamped-table / speed-accuracy / figures   studies and figures -> results/
+#   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / figures
+#                                                   studies and figures -> results/
 #   make clean
 
 CC       ?= gcc
@@ -41,7 +42,7 @@ LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
 .PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
-        clamped-table speed-accuracy rigid-study isotropic-study
+        clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study
 .DELETE_ON_ERROR:
 
 BIN      ?= bin/dropsheet
@@ -114,6 +115,14 @@ clamped-table: deps
 isotropic-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/isotropic_study.sh
+
+coupling-study: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/coupling_study.sh
+
+uniaxial-study: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/uniaxial_study.sh
 
 rigid-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet

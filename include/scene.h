@@ -14,6 +14,11 @@ typedef struct scene_summary {
     double t_final, wall_s, time_per_step_s;
     double h_l, h_u, h, theta_l_deg, theta_u_deg, theta_macro_deg, theta_micro_deg;
     double theta_micro_base_deg; /* against the droplet's wetted base (inner side) */
+    /* sheet next to the line (include/wrinkles.h): most compressive azimuthal
+     * mean hoop stress outside the line, ripple amplitude in the annulus
+     * a + h < r < a + 5 h, and the verdict */
+    double hoop_min, ripple_amplitude, ripple_smooth, ripple_rel;
+    int wrinkled;
     double contact_radius, aspect_ratio, dtheta_rel, focal_length;
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
     double max_energy_increase_remesh; /* over the tangential-redistribution steps */

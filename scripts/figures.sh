@@ -2,6 +2,8 @@
 # Figures from the tables the study targets write (make figures):
 #   results/figures/clamped_metrics.png   paper Fig. clamped_metrics (h_l, h_u, h, angles vs d)
 #   results/figures/speed_accuracy.png    error against time per step, every validated case
+#   results/figures/coupling_radius.png   lens error and stability against the transfer radius
+#   results/figures/uniaxial_aspect.png   footprint aspect ratio for the three lateral edges
 set -eu
 mkdir -p results/figures
 if [ -f results/clamped/table_coarse.csv ]; then
@@ -52,6 +54,40 @@ plot for [e in "0 0.01 0.02 0.03 0.05"] "results/isotropic/e".e."/stress_profile
 set xlabel "strain e"; set ylabel "focal length f / R0"
 plot "results/isotropic/table.csv" u 1:10 every ::1 w lp pt 7 t "lens maker, n = 1.46"
 unset multiplot
+GP
+fi
+if [ -f results/coupling/table.csv ]; then
+gnuplot <<'GP'
+set terminal pngcairo size 1200,450 font ",11"
+set output "results/figures/coupling_radius.png"
+set termoption noenhanced
+set datafile separator ","
+set multiplot layout 1,2 title "Droplet-sheet transfer radius (coarse meshes): accuracy of the Neumann lens, stability of the clamped scene"
+set xlabel "coupling radius rho / sheet edge (0 = barycentric)"; set grid; set key top left
+set ylabel "lens error (relative; angles in deg/100)"
+plot "< awk -F, 'NR>1 && $2==\"lens\" && $3==0' results/coupling/table.csv" u 1:(abs($13)) w lp pt 7 t "|h_l| rel", \
+     "" u 1:(abs($14)) w lp pt 5 t "|h_u| rel", \
+     "" u 1:(abs($15)/100) w lp pt 9 t "|theta_l| deg/100", \
+     "" u 1:(abs($16)/100) w lp pt 11 t "|theta_u| deg/100", \
+     "" u 1:(abs($17)) w lp pt 13 t "|a| rel"
+set logscale y; set ylabel "largest shape speed, last quarter of the run (R0/tau0)"
+set label 1 "rho = 1: MLS singular (< 3 sheet vertices in reach), exit 3" at graph 0.05, graph 0.06
+plot "< awk -F, 'NR>1 && $3==0 && $2==\"clamped\"' results/coupling/table.csv" u 1:7 w lp pt 7 t "clamped d = 0.02", \
+     "< awk -F, 'NR>1 && $3==0 && $2==\"lens\"' results/coupling/table.csv" u 1:7 w lp pt 5 t "tension lens", \
+     5e-3 w l dt 2 t "equilibrium speed tolerance"
+unset multiplot
+GP
+fi
+if [ -f results/uniaxial/table.csv ]; then
+gnuplot <<'GP'
+set terminal pngcairo size 700,450 font ",11"
+set output "results/figures/uniaxial_aspect.png"
+set termoption noenhanced
+set datafile separator ","
+set style data histograms; set style fill solid 0.6; set boxwidth 0.6
+set ylabel "contact-line aspect ratio dx/dy"; set yrange [1:*]; set grid y
+set title "Uniaxial stretch e = 0.15, d = 0.02, Young angle 90 deg, coarse"
+plot "results/uniaxial/table.csv" every ::1 u 5:xtic(1) t "lateral edges"
 GP
 fi
 ls results/figures

@@ -10,6 +10,11 @@
 #include "droplet.h"
 #include "freedrop.h"
 #include "metrics.h"
+#include "wrinkles.h"
+
+/* ripples count as wrinkles above this fraction of the smooth height span
+ * of the annulus (docs/model.md) */
+#define RIPPLE_REL 0.25
 
 #define DEG (180.0 / M_PI)
 
@@ -73,6 +78,38 @@ double scene_micro_angle_substrate(droplet_sim *s)
     }
     free(uc);
     return a / wsum * DEG;
+}
+
+/* Hoop stress and mesh-scale ripples of the sheet just outside the line. */
+static void measure_ripples(const droplet_sim *s, double a, scene_summary *out)
+{
+    const sheet_sim *sh = s->sheet;
+    double centre[3] = {0, 0, 0};
+    for (int k = 0; k < s->drop.ncl; k++)
+        for (int q = 0; q < 3; q++)
+            centre[q] += s->x[3 * s->drop.cl[k] + q] / s->drop.ncl;
+    double *T = malloc(sizeof(double) * 9 * (size_t)sh->nt);
+    if (!T)
+        return;
+    enum { NB = 40 };
+    double r[NB], trr[NB], tpp[NB], area[NB];
+    sheet_stress(sh, sh->x, T);
+    stress_profile(&sh->m, sh->x, T, centre, NB, 2.0, r, trr, tpp, area, NULL);
+    free(T);
+    double hmin = INFINITY;
+    for (int b = 0; b < NB; b++)
+        if (isfinite(tpp[b]) && r[b] > a && r[b] < a + 5 * s->sheet_h)
+            hmin = fmin(hmin, tpp[b]);
+    out->hoop_min = hmin;
+    ripple_report rr;
+    if (sheet_ripples(&sh->m, sh->x, centre, a + s->sheet_h, a + 5 * s->sheet_h, s->sheet_h, &rr))
+        return;
+    out->ripple_amplitude = rr.amplitude;
+    out->ripple_smooth = rr.smooth_rms;
+    out->ripple_rel = rr.z_span > 0 ? rr.amplitude / rr.z_span : NAN;
+    /* wrinkled: compressed, and mesh-scale ripples above RIPPLE_REL of the
+     * smooth deflection scale there (docs/model.md) */
+    out->wrinkled = hmin < 0 && out->ripple_rel > RIPPLE_REL;
 }
 
 /* Decay rate of the observable column: fit log|a| over the samples between
@@ -141,6 +178,8 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->h_l = out->h_u = out->h = out->theta_l_deg = out->theta_u_deg = nan;
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
     out->theta_micro_base_deg = nan;
+    out->hoop_min = out->ripple_amplitude = out->ripple_smooth = out->ripple_rel = nan;
+    out->wrinkled = 0;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
     out->decay_rate = out->decay_rate_theory = out->decay_rel_error = nan;
     out->decay_rate_series = nan;
@@ -165,6 +204,8 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->theta_macro_deg = mt.theta_macro * DEG;
     out->theta_micro_base_deg = mt.theta_micro * DEG;
     out->theta_micro_deg = scene_micro_angle_substrate(s);
+    if (s->sheet)
+        measure_ripples(s, mt.contact_radius, out);
     out->contact_radius = mt.contact_radius;
     out->aspect_ratio = mt.aspect_ratio;
     out->dtheta_rel = mt.dtheta_rel;
@@ -198,6 +239,13 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "theta_macro_deg", sum->theta_macro_deg);
     out_json_num(&j, "theta_micro_deg", sum->theta_micro_deg);
     out_json_num(&j, "theta_micro_base_deg", sum->theta_micro_base_deg);
+    if (s->sheet) {
+        out_json_num(&j, "hoop_stress_min", sum->hoop_min);
+        out_json_num(&j, "ripple_amplitude", sum->ripple_amplitude);
+        out_json_num(&j, "ripple_smooth_rms", sum->ripple_smooth);
+        out_json_num(&j, "ripple_rel", sum->ripple_rel);
+        out_json_bool(&j, "wrinkled", sum->wrinkled);
+    }
     out_json_num(&j, "contact_radius", sum->contact_radius);
     out_json_num(&j, "aspect_ratio", sum->aspect_ratio);
     out_json_num(&j, "dtheta_rel", sum->dtheta_rel);
@@ -239,6 +287,11 @@ void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
         fprintf(fp, "  aspect ratio %.5f  dtheta_rel %.5f  focal length %.5g\n", sum->aspect_ratio,
                 sum->dtheta_rel, sum->focal_length);
         fprintf(fp, "  contact-angle relaxation rate %.4g per tau0\n", sum->relax_rate);
+        if (isfinite(sum->hoop_min))
+            fprintf(fp, "  sheet next to the line: hoop stress min %.4g, mesh-scale ripples %.3g "
+                        "(%.1f %% of the height span)%s\n",
+                    sum->hoop_min, sum->ripple_amplitude, 100 * sum->ripple_rel,
+                    sum->wrinkled ? "  WRINKLED: compressed and rippling at the mesh scale" : "");
     }
     fprintf(fp, "  volume rel. error %.3g  energy %.8g  min angle %.2f deg\n",
             sum->volume_rel_error, sum->energy, sum->min_angle_deg);

@@ -39,7 +39,8 @@ static int sheet_setup(droplet_sim *s, ds_err *err)
         hsum += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                      (a[2] - b[2]) * (a[2] - b[2]));
     }
-    s->contact.rho = s->p->coupling_radius * hsum / (sm->ne > 0 ? sm->ne : 1);
+    s->sheet_h = hsum / (sm->ne > 0 ? sm->ne : 1);
+    s->contact.rho = s->p->coupling_radius * s->sheet_h;
     return sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err);
 }
 

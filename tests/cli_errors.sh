@@ -38,6 +38,9 @@ rejects no_arguments
 rejects unknown_command walk --protocol clamped
 rejects unknown_option run --protocol clamped --thicknes 0.02
 rejects missing_value run --protocol clamped --thickness
+rejects unknown_sheet_dynamics run --protocol clamped --sheet frozen
+rejects coupling_radius_too_small run --protocol clamped --coupling-radius 0.5
+rejects coupling_radius_not_a_number run --protocol clamped --coupling-radius wide
 rejects trailing_garbage run --protocol clamped --thickness 0.02x
 rejects unknown_protocol run --protocol bouncy
 rejects unknown_lateral run --protocol uniaxial --lateral loose

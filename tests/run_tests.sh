@@ -17,7 +17,9 @@ for t in "$build"/tests/test_*; do
 done
 scripts="tests/*.sh"
 # long or known-short validations only under make validate
-[ -n "${DS_VALIDATE:-}" ] && scripts="$scripts tests/validate/*.sh"
+if [ -n "${DS_VALIDATE:-}" ]; then
+  for f in tests/validate/*.sh; do [ -f "$f" ] && scripts="$scripts $f"; done
+fi
 for s in $scripts; do
   case "$s" in tests/run_tests.sh) continue ;; esac
   # the long scene runs are left out of the quick (sanitizer) pass

@@ -3,7 +3,8 @@
 # sheet), coarse meshes, t_end 0.6: thicker sheets lift the droplet (h_l
 # falls, h_u rises, h changes little), theta_macro > theta_eq, theta_micro
 # ~ theta_eq; isotropic stretch e = 0.05 lifts it further; uniaxial e = 0.15
-# with clamped lateral edges elongates the footprint least (aspect < 1.06).
+# with clamped lateral edges elongates the footprint least (aspect < 1.06),
+# with free ones most.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -18,26 +19,33 @@ run mid --protocol clamped --thickness 0.02 --theta-eq 90
 run iso --protocol isotropic --thickness 0.02 --theta-eq 90 --strain 0.05
 run uni --protocol uniaxial --lateral clamped --thickness 0.02 --theta-eq 90 --strain 0.15
 run unic --protocol uniaxial --lateral controlled --thickness 0.02 --theta-eq 90 --strain 0.15
-for n in thin thick mid iso uni unic; do
+run unif --protocol uniaxial --lateral free --thickness 0.02 --theta-eq 90 --strain 0.15
+for n in thin thick mid iso uni unic unif; do
   s="$tmp/$n/summary.json"
   [ -f "$s" ] || continue
   eval "hl_$n=$(num h_l $s) hu_$n=$(num h_u $s) h_$n=$(num h $s) tM_$n=$(num theta_macro_deg $s) tm_$n=$(num theta_micro_deg $s) ar_$n=$(num aspect_ratio $s) dv_$n=$(num volume_rel_error $s)"
 done
 awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_thin -v h2=$h_thick \
     -v tM1=$tM_thin -v tM2=$tM_thick -v tm1=$tm_thin -v tm2=$tm_thick -v hlm=$hl_mid -v hli=$hl_iso \
-    -v aru=$ar_uni -v arc=$ar_unic -v dv1=$dv_thin -v dv2=$dv_thick 'BEGIN {
+    -v aru=$ar_uni -v arc=$ar_unic -v arf=$ar_unif -v dv1=$dv_thin -v dv2=$dv_thick 'BEGIN {
   printf "%s clamped_thicker_sheet_lifts_droplet: d=0.01: h_l=%.4f h_u=%.4f h=%.4f; d=0.045: h_l=%.4f h_u=%.4f h=%.4f\n",
     (hl2 < hl1 && hu2 > hu1) ? "PASS" : "FAIL", hl1, hu1, h1, hl2, hu2, h2
   printf "%s clamped_total_height_changes_little: h %.4f -> %.4f (%.1f%%, < 10%%)\n",
     ((h2 - h1) / h1 < 0.1 && (h1 - h2) / h1 < 0.1) ? "PASS" : "FAIL", h1, h2, 100 * (h2 - h1) / h1
   printf "%s clamped_macro_angle_above_young: theta_macro %.2f (d=0.01), %.2f (d=0.045) > 90\n",
     (tM1 > 90 && tM2 > 90) ? "PASS" : "FAIL", tM1, tM2
-  printf "%s clamped_micro_angle_near_young: theta_micro %.2f, %.2f (within 3 deg of 90)\n",
-    (tm1 - 90 < 3 && 90 - tm1 < 3 && tm2 - 90 < 3 && 90 - tm2 < 3) ? "PASS" : "FAIL", tm1, tm2
+  # against the sheet surface at the line; the coarse sheet resolves the
+  # ridge under the line over ~2 edges, which costs a few degrees (docs/model.md)
+  printf "%s clamped_micro_angle_near_young: theta_micro %.2f, %.2f (within 6 deg of 90)\n",
+    (tm1 - 90 < 6 && 90 - tm1 < 6 && tm2 - 90 < 6 && 90 - tm2 < 6) ? "PASS" : "FAIL", tm1, tm2
   printf "%s isotropic_stretch_lifts_droplet: h_l %.4f (clamped d=0.02) -> %.4f (e=0.05)\n",
     (hli < 0.7 * hlm) ? "PASS" : "FAIL", hlm, hli
   printf "%s uniaxial_clamped_lateral_least_elongated: aspect %.4f (clamped lateral, < 1.06) <= %.4f (controlled)\n",
     (aru < 1.06 && aru <= arc) ? "PASS" : "FAIL", aru, arc
+  # free edges contract most in the middle (Skalak, C = kA/kS = 0.96:
+  # lambda_2 = 0.920 at lambda_1 = 1.15, against 1 - 0.49 e = 0.926 controlled)
+  printf "%s uniaxial_free_lateral_most_elongated: aspect %.4f (free) > %.4f (controlled) > %.4f (clamped)\n",
+    (arf > arc && arc > aru) ? "PASS" : "FAIL", arf, arc, aru
   printf "%s sheet_scenes_conserve_volume: relative volume error %.2e, %.2e (< 1e-6)\n",
     (dv1 < 1e-6 && -dv1 < 1e-6 && dv2 < 1e-6 && -dv2 < 1e-6) ? "PASS" : "FAIL", dv1, dv2
 }'

@@ -1,0 +1,47 @@
+#!/bin/sh
+# Neumann lens (issue: the elastic sheet): a droplet of V = 2 pi/3 with
+# theta_eq = 90 deg on a sheet of constant tension T = 2 (protocol tension)
+# relaxes to the exact lens: theta_u = 75.522, lower cap angle 28.955 deg,
+# contact radius 1.03763, h_u = 0.80375, h_l = 0.26792.
+# make test: coarse meshes, 6 % / 1.5 deg (the smooth transfer rounds the
+# ridge under the line over ~2 sheet edges: first order in h, measured
+# h_l -5.0 % coarse, -2.4 % fine; docs/model.md section 8).
+# make validate (DS_VALIDATE): also the fine meshes at the issue's 2 % / 1 deg,
+# and every error must shrink from coarse to fine.
+bin=${DROPSHEET:-./bin/dropsheet}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
+lens() { # mesh tol dtol -> prints checks, writes $tmp/err_<mesh>
+  mesh=$1; tol=$2; dtol=$3
+  start=$(date +%s)
+  "$bin" run --protocol tension --tension 2 --theta-eq 90 --mesh $mesh --t-end 2 --quiet --out "$tmp/$mesh"
+  rc=$?
+  wall=$(( $(date +%s) - start ))
+  if [ $rc -ne 0 ]; then echo "FAIL tension_lens_$mesh: exit status $rc"; return; fi
+  s="$tmp/$mesh/summary.json"
+  awk -v a=$(num contact_radius "$s") -v hu=$(num h_u "$s") -v hl=$(num h_l "$s") \
+      -v tu=$(num theta_u_deg "$s") -v tl=$(num theta_l_deg "$s") -v tol=$tol -v dtol=$dtol \
+      -v mesh=$mesh -v wall=$wall -v steps=$(num steps "$s") -v ef="$tmp/err_$mesh" 'BEGIN {
+    ae = 1.03763; hue = 0.80375; hle = 0.26792; tue = 75.522; tle = 28.955
+    e1 = (a - ae) / ae; e2 = (hu - hue) / hue; e3 = (hl - hle) / hle
+    ok = (e1 < tol && -e1 < tol && e2 < tol && -e2 < tol && e3 < tol && -e3 < tol)
+    printf "%s tension_lens_shape_%s: a=%.5f (%+.2f%%) h_u=%.5f (%+.2f%%) h_l=%.5f (%+.2f%%) tol %.0f%%, %d steps, %d s\n",
+      ok ? "PASS" : "FAIL", mesh, a, 100*e1, hu, 100*e2, hl, 100*e3, 100*tol, steps, wall
+    okt = (tu - tue < dtol && tue - tu < dtol && tl - tle < dtol && tle - tl < dtol)
+    printf "%s tension_lens_angles_%s: theta_u=%.3f (exact %.3f) theta_l=%.3f (exact %.3f), tol %.1f deg\n",
+      okt ? "PASS" : "FAIL", mesh, tu, tue, tl, tle, dtol
+    a1 = e1 < 0 ? -e1 : e1; a3 = e3 < 0 ? -e3 : e3; du = tu - tue; dl = tl - tle
+    printf "%g %g %g %g\n", a1, a3, du < 0 ? -du : du, dl < 0 ? -dl : dl > ef
+  }'
+}
+lens coarse 0.06 1.5
+if [ -n "${DS_VALIDATE:-}" ]; then
+  lens fine 0.02 1.0
+  if [ -f "$tmp/err_coarse" ] && [ -f "$tmp/err_fine" ]; then
+    read c1 c3 cu cl < "$tmp/err_coarse"; read f1 f3 fu fl < "$tmp/err_fine"
+    awk -v c1=$c1 -v c3=$c3 -v cu=$cu -v cl=$cl -v f1=$f1 -v f3=$f3 -v fu=$fu -v fl=$fl 'BEGIN {
+      printf "%s tension_lens_converges: |err| coarse -> fine: a %.4f -> %.4f, h_l %.4f -> %.4f, theta_u %.3f -> %.3f, theta_l %.3f -> %.3f\n",
+        (f1 < c1 && f3 < c3 && fu < cu && fl < cl) ? "PASS" : "FAIL", c1, f1, c3, f3, cu, fu, cl, fl }'
+  fi
+fi
