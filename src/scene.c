@@ -14,7 +14,7 @@
 
 /* ripples count as wrinkles above this fraction of the smooth height span
  * of the annulus (docs/model.md) */
-#define RIPPLE_REL 0.25
+#define RIPPLE_REL 0.1
 
 #define DEG (180.0 / M_PI)
 

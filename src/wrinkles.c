@@ -65,6 +65,39 @@ static int remove_fit(int n, int nb, const double *phi, double *z)
     return bad;
 }
 
+/* Basis of the smooth part at (s, angle): (1, s, s^2) times (1, cos m a,
+ * sin m a) for m = 1 .. mmax; nb = 3 (2 mmax + 1) values into phi. */
+static void smooth_basis(double s, double ang, int mmax, double *phi)
+{
+    int nm = 2 * mmax + 1;
+    double rb[3] = {1, s, s * s};
+    for (int p = 0; p < 3; p++) {
+        phi[p * nm] = rb[p];
+        for (int m = 1; m <= mmax; m++) {
+            phi[p * nm + 2 * m - 1] = rb[p] * cos(m * ang);
+            phi[p * nm + 2 * m] = rb[p] * sin(m * ang);
+        }
+    }
+}
+
+/* Residual of z (n values at (s, ang)) after the least-squares smooth part
+ * with modes up to mmax -> res.  0, or 1 on failure. */
+static int residual_after(int n, const double *s, const double *ang, const double *z, int mmax,
+                          double *res)
+{
+    int nb = 3 * (2 * mmax + 1);
+    double *phi = malloc(sizeof(double) * (size_t)n * nb);
+    if (!phi)
+        return 1;
+    for (int i = 0; i < n; i++) {
+        smooth_basis(s[i], ang[i], mmax, phi + (size_t)i * nb);
+        res[i] = z[i];
+    }
+    int bad = remove_fit(n, nb, phi, res);
+    free(phi);
+    return bad;
+}
+
 int sheet_ripples(const mesh *sheet, const double *xs, const double centre[2], double r_in,
                   double r_out, double h, ripple_report *out)
 {
@@ -77,21 +110,20 @@ int sheet_ripples(const mesh *sheet, const double *xs, const double centre[2], d
         n += r > r_in && r < r_out;
     }
     out->nvert = n;
-    if (n < 24)
-        return 1;
     double rm = 0.5 * (r_in + r_out);
     /* short waves: lambda = 2 pi rm / m <= 4 h */
     int m_cut = (int)ceil(2 * M_PI * rm / (4 * h));
-    int m_max = n / 2 - 1;
     if (m_cut < 6)
         m_cut = 6;
     out->m_cut = m_cut;
-    /* smooth part: 1, r, r^2 times (1, cos m phi, sin m phi for m <= 4) */
-    enum { NR = 3, NM = 9, NB = NR * NM };
-    double *phi = malloc(sizeof(double) * (size_t)n * NB), *z = malloc(sizeof(double) * (size_t)n);
-    double *ang = malloc(sizeof(double) * (size_t)n);
-    if (!phi || !z || !ang) {
-        free(phi), free(z), free(ang);
+    /* the smooth fit needs clearly more points than its 3 (2 m_cut - 1) terms */
+    if (n < 24 || n < 6 * (2 * m_cut - 1))
+        return 1;
+    double *s = malloc(sizeof(double) * (size_t)n), *ang = malloc(sizeof(double) * (size_t)n);
+    double *z = malloc(sizeof(double) * (size_t)n), *r4 = malloc(sizeof(double) * (size_t)n);
+    double *rc = malloc(sizeof(double) * (size_t)n);
+    if (!s || !ang || !z || !r4 || !rc) {
+        free(s), free(ang), free(z), free(r4), free(rc);
         return 1;
     }
     int i = 0;
@@ -101,44 +133,27 @@ int sheet_ripples(const mesh *sheet, const double *xs, const double centre[2], d
         double r = hypot(dx, dy);
         if (!(r > r_in && r < r_out))
             continue;
-        double a = atan2(dy, dx), s = (r - rm) / (r_out - r_in);
-        double rb[NR] = {1, s, s * s}, mb[NM] = {1};
-        for (int m = 1; m <= 4; m++) {
-            mb[2 * m - 1] = cos(m * a);
-            mb[2 * m] = sin(m * a);
-        }
-        for (int p = 0; p < NR; p++)
-            for (int q = 0; q < NM; q++)
-                phi[i * NB + p * NM + q] = rb[p] * mb[q];
+        ang[i] = atan2(dy, dx);
+        s[i] = (r - rm) / (r_out - r_in);
         z[i] = xs[3 * v + 2];
-        ang[i] = a;
         zmin = fmin(zmin, z[i]);
         zmax = fmax(zmax, z[i]);
         i++;
     }
     out->z_span = zmax - zmin;
-    int bad = remove_fit(n, NB, phi, z);
+    /* smooth up to m = 4 (the square sheet, a uniaxial stretch), and up to
+     * m_cut - 1 (every wave longer than 4 edges): what the second leaves is
+     * mesh-scale, what the two differ by is the long-wave part */
+    int bad = residual_after(n, s, ang, z, 4, r4) || residual_after(n, s, ang, z, m_cut - 1, rc);
     if (!bad) {
-        /* the residual's azimuthal content: projections on cos/sin m phi
-         * (the vertices are roughly uniform in angle) */
         double hi = 0, mid = 0;
-        for (int m = 5; m <= m_max; m++) {
-            double c = 0, sn = 0;
-            for (int k = 0; k < n; k++) {
-                c += z[k] * cos(m * ang[k]);
-                sn += z[k] * sin(m * ang[k]);
-            }
-            c *= 2.0 / n;
-            sn *= 2.0 / n;
-            double p2 = 0.5 * (c * c + sn * sn); /* mean square of that mode */
-            if (m >= m_cut)
-                hi += p2;
-            else
-                mid += p2;
+        for (int k = 0; k < n; k++) {
+            hi += rc[k] * rc[k];
+            mid += (r4[k] - rc[k]) * (r4[k] - rc[k]);
         }
-        out->amplitude = sqrt(hi);
-        out->smooth_rms = sqrt(mid);
+        out->amplitude = sqrt(hi / n);
+        out->smooth_rms = sqrt(mid / n);
     }
-    free(phi), free(z), free(ang);
+    free(s), free(ang), free(z), free(r4), free(rc);
     return bad;
 }
