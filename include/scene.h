@@ -20,6 +20,8 @@ typedef struct scene_summary {
     double hoop_min, ripple_amplitude, ripple_smooth, ripple_rel;
     int wrinkled;
     double contact_radius, aspect_ratio, dtheta_rel, focal_length;
+    double footprint_dx, footprint_dy; /* extents of the projected contact line */
+    double theta_x_deg, theta_y_deg;   /* theta_macro of the sections along x and y */
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
     double max_energy_increase_remesh; /* over the tangential-redistribution steps */
     int dense_n;
@@ -55,6 +57,9 @@ void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
  * random matrix of the same order timed in this process. */
 int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FILE *fp,
                       ds_err *err);
+
+/* The projected contact line, its vertices in order -> DIR/footprint.csv. */
+int scene_write_footprint(const droplet_sim *s, const char *dir, ds_err *err);
 
 /* Azimuthal averages of T_rr and T_phiphi in 40 radial bins about the
  * contact line's centre -> DIR/stress_profile.csv. */

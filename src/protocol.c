@@ -186,6 +186,8 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         wrc = write_sheet_frame(&s, p->out_dir, "sheet_final.vtu", &werr);
     if (wrc == DS_OK && s.sheet)
         wrc = scene_write_stress_profile(&s, p->out_dir, &werr);
+    if (wrc == DS_OK && substrate != SUBSTRATE_NONE)
+        wrc = scene_write_footprint(&s, p->out_dir, &werr);
     if (wrc == DS_OK)
         wrc = csv_table_write(series, p->out_dir, "series.csv", &werr);
     if (wrc == DS_OK) {

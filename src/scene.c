@@ -181,6 +181,7 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->hoop_min = out->ripple_amplitude = out->ripple_smooth = out->ripple_rel = nan;
     out->wrinkled = 0;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
+    out->footprint_dx = out->footprint_dy = out->theta_x_deg = out->theta_y_deg = nan;
     out->decay_rate = out->decay_rate_theory = out->decay_rel_error = nan;
     out->decay_rate_series = nan;
     out->relax_rate = nan;
@@ -208,6 +209,10 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
         measure_ripples(s, mt.contact_radius, out);
     out->contact_radius = mt.contact_radius;
     out->aspect_ratio = mt.aspect_ratio;
+    out->footprint_dx = mt.dx;
+    out->footprint_dy = mt.dy;
+    out->theta_x_deg = (mt.theta_u_x + mt.theta_l_x) * DEG;
+    out->theta_y_deg = (mt.theta_u_y + mt.theta_l_y) * DEG;
     out->dtheta_rel = mt.dtheta_rel;
     out->focal_length = mt.focal_length;
 }
@@ -248,6 +253,10 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     }
     out_json_num(&j, "contact_radius", sum->contact_radius);
     out_json_num(&j, "aspect_ratio", sum->aspect_ratio);
+    out_json_num(&j, "footprint_dx", sum->footprint_dx);
+    out_json_num(&j, "footprint_dy", sum->footprint_dy);
+    out_json_num(&j, "theta_x_deg", sum->theta_x_deg);
+    out_json_num(&j, "theta_y_deg", sum->theta_y_deg);
     out_json_num(&j, "dtheta_rel", sum->dtheta_rel);
     out_json_num(&j, "focal_length", sum->focal_length);
     out_json_num(&j, "volume_rel_error", sum->volume_rel_error);
@@ -351,6 +360,23 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
     if (rc == DS_OK)
         rc = out_json_print(&j, fp, err);
     out_json_free(&j);
+    return rc;
+}
+
+int scene_write_footprint(const droplet_sim *s, const char *dir, ds_err *err)
+{
+    const mesh *m = &s->drop;
+    if (m->ncl == 0)
+        return DS_OK;
+    double *data = malloc(sizeof(double) * 3 * (size_t)m->ncl);
+    if (!data)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    for (int k = 0; k < m->ncl; k++)
+        for (int a = 0; a < 3; a++)
+            data[3 * k + a] = s->x[3 * m->cl[k] + a];
+    const char *names[] = {"x", "y", "z"};
+    int rc = out_table_write(dir, "footprint.csv", 3, names, (size_t)m->ncl, data, err);
+    free(data);
     return rc;
 }
 
