@@ -64,12 +64,13 @@ set termoption noenhanced
 set datafile separator ","
 set multiplot layout 1,2 title "Droplet-sheet transfer radius (coarse meshes): accuracy of the Neumann lens, stability of the clamped scene"
 set xlabel "coupling radius rho / sheet edge (0 = barycentric)"; set grid; set key top left
-set ylabel "lens error (relative; angles in deg/100)"
+set ylabel "error (relative; angles in deg/100)"
 plot "< awk -F, 'NR>1 && $2==\"lens\" && $3==0' results/coupling/table.csv" u 1:(abs($13)) w lp pt 7 t "|h_l| rel", \
      "" u 1:(abs($14)) w lp pt 5 t "|h_u| rel", \
      "" u 1:(abs($15)/100) w lp pt 9 t "|theta_l| deg/100", \
      "" u 1:(abs($16)/100) w lp pt 11 t "|theta_u| deg/100", \
-     "" u 1:(abs($17)) w lp pt 13 t "|a| rel"
+     "" u 1:(abs($17)) w lp pt 13 t "|a| rel", \
+     "< awk -F, 'NR>1 && $2==\"clamped\" && $3==0' results/coupling/table.csv" u 1:(abs($19-1)) w lp pt 4 lw 2 t "clamped: |aspect - 1| (symmetry)"
 set logscale y; set ylabel "largest shape speed, last quarter of the run (R0/tau0)"
 set label 1 "rho = 1: MLS singular (< 3 sheet vertices in reach), exit 3" at graph 0.05, graph 0.06
 plot "< awk -F, 'NR>1 && $3==0 && $2==\"clamped\"' results/coupling/table.csv" u 1:7 w lp pt 7 t "clamped d = 0.02", \

@@ -146,12 +146,9 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
     for (int i = 0; i < 3 * nvs; i++)
         xs0[i] = 0.0;
     memset(vd, 0, sizeof(double) * 3 * (size_t)nvd);
-    if (c.rho > 0) {
-        /* in-plane: increment; height: W z, so use v as the new heights */
-        sheet_contact_follow(&c, sh, xs0, v, vd);
-    } else {
-        sheet_contact_follow(&c, sh, xs0, v, vd);
-    }
+    /* from zero: in-plane the increment W v, height W v_z (smooth), or
+     * W v outright (barycentric) */
+    sheet_contact_follow(&c, sh, xs0, v, vd);
     sheet_contact_transfer(&c, sh, fd, fs);
     double p1 = 0, p2 = 0;
     for (int k = 0; k < c.nbase; k++)
