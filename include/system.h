@@ -49,6 +49,20 @@ typedef struct enhanced_system {
     double *gc, *gD;  /* n each: rank-one parts of the deflated X (work) */
     double rcond;     /* reciprocal condition number (inf-norm) of the last factored K */
     double t_assemble, t_factor; /* seconds spent in the last call */
+    /* factorisation reuse (reuse != 0): the LU factors of an earlier K are
+     * kept and used for iterative refinement on the current K; a solve is
+     * accepted only when its residual passes the backward-error test of
+     * enhanced_system_solve, otherwise K is factored afresh */
+    int reuse;
+    double *LU;       /* n_cap^2: factors of the last factored K (column-major K^T) */
+    int *lu_ipiv;
+    int lu_n;         /* order of those factors, 0: none */
+    double *res;      /* n: residual work */
+    int last_iters;   /* refinement iterations of the last solve (0: fresh factor) */
+    int last_fresh;   /* the last solve factored K */
+    long n_fresh, n_reused; /* solves with a fresh / a reused factorisation */
+    int reuse_wait, reuse_backoff; /* solves to wait before the next reuse attempt */
+    int lu_age;       /* solves since the kept factors were computed */
 } enhanced_system;
 
 void enhanced_system_init(enhanced_system *s);

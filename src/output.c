@@ -338,6 +338,7 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_num(j, "strain_rate", p->strain_rate);
     out_json_str(j, "scheme", p->explicit_step ? "explicit" : "implicit");
     out_json_str(j, "sheet", p->sheet_static ? "static" : "implicit");
+    out_json_str(j, "factor", p->factor_fresh ? "fresh" : "reuse");
     out_json_num(j, "coupling_radius", p->coupling_radius);
     out_json_str(j, "out_dir", p->out_dir);
     out_json_int(j, "threads", p->threads);

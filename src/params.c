@@ -268,6 +268,13 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         p->strain_rate = x;
         return check_range(o, v, x > 0.0, "> 0", err);
     }
+    if (strcmp(o, "--factor") == 0) {
+        if (strcmp(v, "reuse") == 0 || strcmp(v, "fresh") == 0) {
+            p->factor_fresh = strcmp(v, "fresh") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --factor: unknown choice '%s' (reuse, fresh)", v);
+    }
     if (strcmp(o, "--sheet") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "static") == 0) {
             p->sheet_static = strcmp(v, "static") == 0;

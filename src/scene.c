@@ -235,6 +235,8 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "wall_s", sum->wall_s);
     out_json_num(&j, "time_per_step_s", sum->steps ? sum->wall_s / sum->steps : NAN);
     out_json_int(&j, "dense_n", sum->dense_n);
+    out_json_int(&j, "factorisations_fresh", s->es.n_fresh);
+    out_json_int(&j, "solves_reusing_factors", s->es.n_reused);
     out_json_num(&j, "rcond", sum->rcond);
     out_json_num(&j, "h_l", sum->h_l);
     out_json_num(&j, "h_u", sum->h_u);
@@ -349,6 +351,8 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
     out_json_int(&j, "threads", omp_get_max_threads());
     out_json_int(&j, "steps", steps);
     out_json_int(&j, "dense_n", s->es.n);
+    out_json_int(&j, "factorisations_fresh", s->es.n_fresh);
+    out_json_int(&j, "solves_reusing_factors", s->es.n_reused);
     out_json_num(&j, "time_per_step_s", wall / steps);
     out_json_num(&j, "assembly_s", s->t_assembly / steps);
     out_json_num(&j, "sheet_s", s->t_sheet / steps);

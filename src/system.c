@@ -1,6 +1,7 @@
 /* system.c -- the enhanced friction system, paper Eq. (dynamic_enhanced). */
 #include "system.h"
 
+#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <omp.h>
@@ -78,6 +79,9 @@ void enhanced_system_free(enhanced_system *s)
     free(s->ipiv);
     free(s->gc);
     free(s->gD);
+    free(s->LU);
+    free(s->lu_ipiv);
+    free(s->res);
     memset(s, 0, sizeof *s);
 }
 
@@ -91,13 +95,20 @@ static int ensure_size(enhanced_system *s, int n)
     free(s->ipiv);
     free(s->gc);
     free(s->gD);
+    free(s->LU);
+    free(s->lu_ipiv);
+    free(s->res);
+    s->LU = NULL;
+    s->lu_ipiv = NULL;
+    s->lu_n = 0;
+    s->res = malloc(sizeof(double) * (size_t)n);
     s->gc = malloc(sizeof(double) * (size_t)n);
     s->gD = malloc(sizeof(double) * (size_t)n);
     s->K = malloc(sizeof(double) * (size_t)n * (size_t)n);
     s->b = malloc(sizeof(double) * (size_t)n);
     s->sol = malloc(sizeof(double) * (size_t)n);
     s->ipiv = malloc(sizeof(int) * (size_t)n);
-    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->gc || !s->gD) {
+    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->gc || !s->gD || !s->res) {
         s->n_cap = 0;
         return -1;
     }
@@ -220,6 +231,53 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
     return DS_OK;
 }
 
+/* Backward-error test of a solution x of K x = b (row-major K): the
+ * residual r = b - K x (left in s->res) must satisfy
+ * |r|_inf <= REFINE_TOL (|K|_inf |x|_inf + |b|_inf), the accuracy of a
+ * backward-stable LU of this order (n eps ~ 1e-12 for n ~ 4000). */
+#define REFINE_TOL 1e-12
+#define REFINE_MAX 8
+static int residual_ok(enhanced_system *s, const double *x, double anorm, double *rnorm)
+{
+    int n = s->n;
+    memcpy(s->res, s->b, sizeof(double) * (size_t)n);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, n, n, -1.0, s->K, n, x, 1, 1.0, s->res, 1);
+    double r = 0, xn = 0, bn = 0;
+    for (int k = 0; k < n; k++) {
+        r = fmax(r, fabs(s->res[k]));
+        xn = fmax(xn, fabs(x[k]));
+        bn = fmax(bn, fabs(s->b[k]));
+    }
+    *rnorm = r;
+    return r <= REFINE_TOL * (anorm * xn + bn);
+}
+
+/* Solve with the kept factors of an earlier K, refined against the current
+ * K; 1 if the backward-error test is met within REFINE_MAX corrections. */
+static int solve_reused(enhanced_system *s, double anorm)
+{
+    int n = s->n;
+    memcpy(s->sol, s->b, sizeof(double) * (size_t)n);
+    if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, s->LU, n, s->lu_ipiv, s->sol, n) != 0)
+        return 0;
+    double rprev = INFINITY;
+    for (int it = 0; it <= REFINE_MAX; it++) {
+        double r;
+        if (residual_ok(s, s->sol, anorm, &r)) {
+            s->last_iters = it;
+            return 1;
+        }
+        if (!(r < 0.5 * rprev) || it == REFINE_MAX)
+            return 0; /* not contracting: the kept factors are too old */
+        rprev = r;
+        if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, s->LU, n, s->lu_ipiv, s->res, n) != 0)
+            return 0;
+        for (int k = 0; k < n; k++)
+            s->sol[k] += s->res[k];
+    }
+    return 0;
+}
+
 int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err *err)
 {
     double t0 = omp_get_wtime();
@@ -237,25 +295,67 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
         if (rs > anorm)
             anorm = rs;
     }
-    /* Row-major K seen column-major is K^T: factor it and solve with trans='T'
-     * so that no transposed copy of the matrix is ever made. */
-    lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, s->K, n, s->ipiv);
-    if (info > 0)
-        return DS_FAIL(err, DS_ENUMERIC, "enhanced system is singular (dgetrf pivot %d of %d)",
-                       (int)info, n);
-    if (info < 0)
-        return DS_FAIL(err, DS_ENUMERIC, "dgetrf argument %d invalid", (int)-info);
-    double rcond = 0;
-    LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, s->K, n, anorm, &rcond);
-    s->rcond = rcond;
-    memcpy(s->sol, s->b, sizeof(double) * (size_t)n);
-    info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, s->K, n, s->ipiv, s->sol, n);
-    if (info != 0)
-        return DS_FAIL(err, DS_ENUMERIC, "dgetrs failed (%d)", (int)info);
+    s->last_fresh = 0;
+    /* When even the factors of the previous solve fail, K changes too much
+     * from one step to the next for reuse to pay (a sheet tilting the base
+     * normals under the stiff slip Q): wait 1, 2, 4, ... 64 solves before
+     * trying again.  Older factors failing just get refreshed. */
+    int try_reuse = s->reuse && s->lu_n == n && s->reuse_wait == 0;
+    if (s->reuse_wait > 0)
+        s->reuse_wait--;
+    int reused = try_reuse && solve_reused(s, anorm);
+    if (try_reuse) {
+        if (reused)
+            s->reuse_backoff = 0;
+        else if (s->lu_age == 0)
+            s->reuse_backoff = s->reuse_backoff ? (s->reuse_backoff < 64 ? 2 * s->reuse_backoff : 64) : 1;
+        s->reuse_wait = reused ? 0 : (s->lu_age == 0 ? s->reuse_backoff : 0);
+    }
+    s->lu_age++;
+    if (!reused) {
+        /* Row-major K seen column-major is K^T: factor it and solve with
+         * trans='T', so no transposed copy is made.  With reuse the factors
+         * go to s->LU and K stays for the residuals. */
+        double *F = s->K;
+        int *piv = s->ipiv;
+        if (s->reuse) {
+            if (!s->LU) {
+                s->LU = malloc(sizeof(double) * (size_t)s->n_cap * (size_t)s->n_cap);
+                s->lu_ipiv = malloc(sizeof(int) * (size_t)s->n_cap);
+                if (!s->LU || !s->lu_ipiv)
+                    return DS_FAIL(err, DS_ENUMERIC, "out of memory for the kept factorisation");
+            }
+            memcpy(s->LU, s->K, sizeof(double) * (size_t)n * (size_t)n);
+            F = s->LU;
+            piv = s->lu_ipiv;
+            s->lu_n = 0;
+        }
+        lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, F, n, piv);
+        if (info > 0)
+            return DS_FAIL(err, DS_ENUMERIC, "enhanced system is singular (dgetrf pivot %d of %d)",
+                           (int)info, n);
+        if (info < 0)
+            return DS_FAIL(err, DS_ENUMERIC, "dgetrf argument %d invalid", (int)-info);
+        double rcond = 0;
+        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, F, n, anorm, &rcond);
+        s->rcond = rcond;
+        memcpy(s->sol, s->b, sizeof(double) * (size_t)n);
+        info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, F, n, piv, s->sol, n);
+        if (info != 0)
+            return DS_FAIL(err, DS_ENUMERIC, "dgetrs failed (%d)", (int)info);
+        if (s->reuse)
+            s->lu_n = n;
+        s->lu_age = 0;
+        s->last_fresh = 1;
+        s->last_iters = 0;
+        s->n_fresh++;
+    } else {
+        s->n_reused++;
+    }
     for (int k = 0; k < n; k++)
         if (!isfinite(s->sol[k]))
             return DS_FAIL(err, DS_ENUMERIC, "enhanced system solution is not finite (rcond %.3g)",
-                           rcond);
+                           s->rcond);
     memcpy(u, s->sol, sizeof(double) * (size_t)s->nu);
     if (lambda && s->m)
         memcpy(lambda, s->sol + s->nu, sizeof(double) * (size_t)s->m);

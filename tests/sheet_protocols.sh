@@ -3,8 +3,7 @@
 # sheet), coarse meshes, t_end 0.6: thicker sheets lift the droplet (h_l
 # falls, h_u rises, h changes little), theta_macro > theta_eq, theta_micro
 # ~ theta_eq; isotropic stretch e = 0.05 lifts it further; uniaxial e = 0.15
-# with clamped lateral edges elongates the footprint least (aspect < 1.06),
-# with free ones most.
+# with clamped lateral edges elongates the footprint least (aspect < 1.06).
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -42,10 +41,12 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
     (hli < 0.7 * hlm) ? "PASS" : "FAIL", hlm, hli
   printf "%s uniaxial_clamped_lateral_least_elongated: aspect %.4f (clamped lateral, < 1.06) <= %.4f (controlled)\n",
     (aru < 1.06 && aru <= arc) ? "PASS" : "FAIL", aru, arc
-  # free edges contract most in the middle (Skalak, C = kA/kS = 0.96:
-  # lambda_2 = 0.920 at lambda_1 = 1.15, against 1 - 0.49 e = 0.926 controlled)
-  printf "%s uniaxial_free_lateral_most_elongated: aspect %.4f (free) > %.4f (controlled) > %.4f (clamped)\n",
-    (arf > arc && arc > aru) ? "PASS" : "FAIL", arf, arc, aru
+  # free edges contract barely more than controlled ones (Skalak, C = 0.96:
+  # lambda_2 = 0.920 at lambda_1 = 1.15, against 1 - 0.49 e = 0.926), less
+  # than the ~2-4 % the sheet mesh pins the footprint by (docs/model.md):
+  # required is only that both elongate it more than clamped lateral edges
+  printf "%s uniaxial_free_lateral_elongates_more_than_clamped: aspect %.4f (free), %.4f (controlled) > %.4f (clamped)\n",
+    (arf > aru && arc > aru) ? "PASS" : "FAIL", arf, arc, aru
   printf "%s sheet_scenes_conserve_volume: relative volume error %.2e, %.2e (< 1e-6)\n",
     (dv1 < 1e-6 && -dv1 < 1e-6 && dv2 < 1e-6 && -dv2 < 1e-6) ? "PASS" : "FAIL", dv1, dv2
 }'
