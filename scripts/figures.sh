@@ -35,10 +35,13 @@ set datafile separator ","
 set logscale xy; set grid
 set xlabel "wall time per step on 2 cores (s); free drop: two solves (Heun)"; set ylabel "relative error"
 set title "Speed against accuracy: error of a quantity with an exact answer"
+set key bottom left; set xrange [0.003:3]
 plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 7 t "free drop l=2 decay rate (sphere 1,2,3)", \
      "" u 1:2:3 w labels offset 1,1 notitle, \
-     "< awk -F, 'NR>1 && $1==\"rigid-60-radius\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 5 t "rigid 60 deg contact radius (coarse, fine)", \
-     "" u 1:2:3 w labels offset 1,-1 notitle
+     "< awk -F, 'NR>1 && $1==\"rigid-60-radius\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 5 t "rigid 60 deg contact radius (coarse, fine; LU reused)", \
+     "" u 1:2:3 w labels offset 1,-1 notitle, \
+     "< awk -F, 'NR>1 && $1==\"lens-h_l\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 9 t "Neumann lens h_l on the sheet (coarse, fine)", \
+     "" u 1:2:3 w labels offset 1,1 notitle
 GP
 fi
 if [ -f results/isotropic/table.csv ]; then

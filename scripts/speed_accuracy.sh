@@ -5,6 +5,7 @@
 #   free drop, l = 2 decay rate on sphere_1..3 (linear response)
 #   rigid substrate, 60 deg cap contact radius on the coarse and fine droplet
 #   (from results/rigid/caps.csv and results/bench/step_rigid_*_2t.json)
+#   elastic-sheet coupling, Neumann lens h_l on the coarse and fine meshes
 # -> results/speed_accuracy.csv (case, mesh, unknowns, rel_error, s_per_step)
 set -u
 bin=${DROPSHEET:-./bin/dropsheet}
@@ -30,6 +31,18 @@ for mesh in coarse fine; do
     tail -1 "$out.tmp"
   else
     echo "speed_accuracy: run make rigid-study and make bench first for the rigid points" >&2
+  fi
+done
+# Neumann lens h_l on the sheet (tension protocol): errors of the runs of
+# make coupling-study (coarse) and make validate (fine, kept in
+# results/coupling/lens_fine_rho1.25), step times of the clamped bench
+for mesh in coarse fine; do
+  d=results/coupling/lens_rho1.25; [ $mesh = fine ] && d=results/coupling/lens_fine_rho1.25
+  b=results/bench/step_clamped_${mesh}_2t.json
+  if [ -f "$d/summary.json" ] && [ -f "$b" ]; then
+    e=$(awk -v h=$(num h_l "$d/summary.json") 'BEGIN { printf "%.6f", h / 0.26792 - 1 }')
+    echo "lens-h_l,sheet_$mesh,$(num dense_n $b),$e,$(num time_per_step_s $b)" >> "$out.tmp"
+    tail -1 "$out.tmp"
   fi
 done
 mv "$out.tmp" "$out"

@@ -318,7 +318,9 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
          * go to s->LU and K stays for the residuals. */
         double *F = s->K;
         int *piv = s->ipiv;
-        if (s->reuse) {
+        /* keep the factors only when the next solve may try them: while
+         * backing off, factor K in place and skip the copy */
+        if (s->reuse && s->reuse_wait == 0) {
             if (!s->LU) {
                 s->LU = malloc(sizeof(double) * (size_t)s->n_cap * (size_t)s->n_cap);
                 s->lu_ipiv = malloc(sizeof(int) * (size_t)s->n_cap);
@@ -343,8 +345,7 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
         info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, F, n, piv, s->sol, n);
         if (info != 0)
             return DS_FAIL(err, DS_ENUMERIC, "dgetrs failed (%d)", (int)info);
-        if (s->reuse)
-            s->lu_n = n;
+        s->lu_n = F == s->LU ? n : 0;
         s->lu_age = 0;
         s->last_fresh = 1;
         s->last_iters = 0;

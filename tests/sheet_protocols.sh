@@ -34,7 +34,8 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
   printf "%s clamped_macro_angle_above_young: theta_macro %.2f (d=0.01), %.2f (d=0.045) > 90\n",
     (tM1 > 90 && tM2 > 90) ? "PASS" : "FAIL", tM1, tM2
   # against the sheet surface at the line; the coarse sheet resolves the
-  # ridge under the line over ~2 edges, which costs a few degrees (docs/model.md)
+  # ridge under the line over ~2 edges, which costs a few degrees, first
+  # order in h (86.5 coarse, 88.2 fine at d = 0.02; docs/model.md)
   printf "%s clamped_micro_angle_near_young: theta_micro %.2f, %.2f (within 6 deg of 90)\n",
     (tm1 - 90 < 6 && 90 - tm1 < 6 && tm2 - 90 < 6 && 90 - tm2 < 6) ? "PASS" : "FAIL", tm1, tm2
   printf "%s isotropic_stretch_lifts_droplet: h_l %.4f (clamped d=0.02) -> %.4f (e=0.05)\n",
