@@ -1,11 +1,14 @@
-/* step.h -- one explicit time step of the overdamped dynamics
- * G R_dot = -grad F with constraints (paper Eq. dynamic_enhanced), for a
- * droplet that is free (no substrate) or sits on a rigid plane z = 0.
+/* step.h -- one time step of the overdamped dynamics G R_dot = -grad F
+ * with constraints (paper Eq. dynamic_enhanced), for a droplet that is free
+ * (no substrate), sits on a rigid plane z = 0, or on the elastic sheet.
  *
  * A step: assemble X, Y (kernels/stokes_panel), capillary force, friction
- * terms and constraints, solve the enhanced system by LU, move the vertices
- * by dt u (explicit Euler), then project back onto the constraints (volume,
- * base on the plane) so they hold to rounding, not to O(dt^2) per step.
+ * terms and constraints, solve the enhanced system by LU (or a checked
+ * reuse of an earlier LU), move the vertices by dt u (semi-implicit in the
+ * capillary force by default), then project back onto the constraints
+ * (volume, base on the substrate) so they hold to rounding, not to O(dt^2)
+ * per step.  On the sheet, the sheet then takes its own step under the
+ * droplet's forces and the base follows it (docs/model.md section 8).
  */
 #ifndef DS_STEP_H
 #define DS_STEP_H

@@ -35,7 +35,8 @@ static int sheet_setup(droplet_sim *s, ds_err *err)
     const mesh *sm = &s->sheet->m;
     double hsum = 0;
     for (int e = 0; e < sm->ne; e++) {
-        const double *a = s->sheet->x + 3 * sm->edge[2 * e], *b = s->sheet->x + 3 * sm->edge[2 * e + 1];
+        const double *a = s->sheet->x + 3 * sm->edge[2 * e];
+        const double *b = s->sheet->x + 3 * sm->edge[2 * e + 1];
         hsum += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                      (a[2] - b[2]) * (a[2] - b[2]));
     }
@@ -428,12 +429,6 @@ static int check_state(droplet_sim *s, const double *xold, ds_err *err)
     return DS_OK;
 }
 
-/* The quasi-static sheet under the droplet: locate the moved base vertices
- * on the sheet, hand the forces of the wetted interface (capillary forces
- * plus pressure, F_i + p0 grad_i V: at equilibrium exactly the reaction to
- * the contact multipliers) to the sheet through W^T, apply the protocol's
- * strain at t + dt, relax the sheet to equilibrium and put the base back
- * on it through W. */
 /* Move the sheet over the step [t, t + dt] under the droplet's forces
  * s->fsheet (constant over the step), from s->xsheet_old.  Static: relax
  * to equilibrium at the strain of t + dt.  Implicit (default): backward
@@ -481,9 +476,17 @@ static int sheet_advance(droplet_sim *s, ds_err *err)
         }
     }
     memcpy(sh->x, s->xsheet_old, sizeof(double) * n3); /* the last good state */
-    return rc;
+    char why[sizeof err->msg];
+    memcpy(why, err->msg, sizeof why);
+    return DS_FAIL(err, rc, "sheet step at t=%.6g failed even in %d sub-steps: %s", t0,
+                   SHEET_SUB_MAX, why);
 }
 
+/* The sheet under the droplet: locate the moved base vertices on the sheet,
+ * hand the forces of the wetted interface (capillary forces plus pressure,
+ * F_i + p0 grad_i V: at equilibrium exactly the reaction to the contact
+ * multipliers) to the sheet through W^T, advance the sheet over the step
+ * (sheet_advance) and put the base back on it through W. */
 static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
 {
     const mesh *m = &s->drop;
