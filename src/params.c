@@ -280,8 +280,8 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
             p->sheet_static = strcmp(v, "static") == 0;
             return DS_OK;
         }
-        return DS_FAIL(err, DS_EINPUT, "option --sheet: unknown sheet dynamics '%s' (implicit, static)",
-                       v);
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --sheet: unknown sheet dynamics '%s' (implicit, static)", v);
     }
     if (strcmp(o, "--coupling-radius") == 0) {
         DS_TRY(parse_double(o, v, &x, err));

@@ -308,7 +308,9 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
         if (reused)
             s->reuse_backoff = 0;
         else if (s->lu_age == 0)
-            s->reuse_backoff = s->reuse_backoff ? (s->reuse_backoff < 64 ? 2 * s->reuse_backoff : 64) : 1;
+            s->reuse_backoff = s->reuse_backoff ? 2 * s->reuse_backoff : 1;
+        if (s->reuse_backoff > 64)
+            s->reuse_backoff = 64;
         s->reuse_wait = reused ? 0 : (s->lu_age == 0 ? s->reuse_backoff : 0);
     }
     s->lu_age++;

@@ -64,7 +64,8 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
     for (int v = 0; v < nvs; v++)
         xs[3 * v + 2] = 0.1 * xs[3 * v] - 0.05 * xs[3 * v + 1] + 0.02;
     int ok = sheet_contact_locate(&c, drop, xd, sh, xs, &err) == DS_OK;
-    double *xf = malloc(sizeof(double) * 3 * (size_t)nvd), *nb = malloc(sizeof(double) * 3 * (size_t)nvd);
+    double *xf = malloc(sizeof(double) * 3 * (size_t)nvd);
+    double *nb = malloc(sizeof(double) * 3 * (size_t)nvd);
     memcpy(xf, xd, sizeof(double) * 3 * (size_t)nvd);
     sheet_contact_follow(&c, sh, xs, xs, xf);
     for (int i = 0; i < 3 * nvd; i++)
@@ -103,8 +104,9 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
             pu = fmax(pu, fmax(fabs(sw - 1), fmax(fabs(sdx), fabs(sdy))));
         }
     if (c.rho > 0)
-        check(pu < 1e-8, "coupling_partition_of_unity", "%s: max |sum w - 1|, |sum grad w| = %.2e (gradient by difference quotients)",
-              tag, pu);
+        check(pu < 1e-8, "coupling_partition_of_unity",
+              "%s: max |sum w - 1|, |sum grad w| = %.2e (gradient by difference quotients)", tag,
+              pu);
     for (int i = 0; i < 3 * nvd; i++)
         nb[i] = (i % 3 == 2) ? -1.0 : 0.0;
     sheet_contact_normals(&c, sh, xs, nb);
@@ -134,8 +136,10 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
               tested, eg);
 
     /* power: f . (W v) = (W^T f) . v for random f, v */
-    double *v = malloc(sizeof(double) * 3 * (size_t)nvs), *fs = malloc(sizeof(double) * 3 * (size_t)nvs);
-    double *fd = calloc(3 * (size_t)nvd, sizeof(double)), *vd = malloc(sizeof(double) * 3 * (size_t)nvd);
+    double *v = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *fs = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *fd = calloc(3 * (size_t)nvd, sizeof(double));
+    double *vd = malloc(sizeof(double) * 3 * (size_t)nvd);
     for (int i = 0; i < 3 * nvs; i++)
         v[i] = urand(&seed) - 0.5;
     for (int k = 0; k < c.nbase; k++)

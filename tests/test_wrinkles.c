@@ -48,7 +48,8 @@ int main(void)
     double want = 0.004 / sqrt(2.0);
     check(fabs(rr[1].amplitude - want) < 0.15 * want, "ripples_short_wave_measured",
           "m = %d: rms %.3e vs %.3e imposed (within 15 %%)", m_short, rr[1].amplitude, want);
-    check(rr[2].amplitude < 0.1 * want && rr[2].smooth_rms > 0.8 * want, "ripples_long_wave_not_mesh_scale",
+    check(rr[2].amplitude < 0.1 * want && rr[2].smooth_rms > 0.8 * want,
+          "ripples_long_wave_not_mesh_scale",
           "m = 6: mesh-scale rms %.2e, long-wave rms %.3e (imposed %.3e)", rr[2].amplitude,
           rr[2].smooth_rms, want);
     free(x);
