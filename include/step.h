@@ -49,8 +49,9 @@ typedef struct droplet_sim {
     int n_remesh;         /* redistributions so far */
     int remeshed_last;    /* the last step redistributed */
     double *nbase;        /* 3nv: unit normal of the wetted base (into the substrate) */
-    /* elastic sheet (SUBSTRATE_SHEET): quasi-static, relaxed after every
-     * droplet step under the forces of the wetted base (docs/model.md) */
+    /* elastic sheet (SUBSTRATE_SHEET): after every droplet step, one
+     * backward-Euler step of its friction dynamics (or a static relaxation)
+     * under the forces of the wetted base (docs/model.md section 8) */
     sheet_sim *sheet;     /* owned when non-NULL */
     sheet_contact contact;
     double *fsheet;       /* 3 nv_sheet: forces of the droplet on the sheet */

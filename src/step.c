@@ -189,7 +189,7 @@ static int build_constraints(droplet_sim *s, ds_err *err)
         fail = constraints_push(c, k, s->ghat[k]);
     if (s->substrate != SUBSTRATE_NONE) {
         /* the base stays on the substrate: no velocity along its normal
-         * (the quasi-static sheet moves between steps, docs/model.md) */
+         * (the sheet takes its own step after the droplet's, docs/model.md) */
         for (int i = 0; i < nv && !fail; i++)
             if (is_base(m, i)) {
                 fail = constraints_begin(c, 0.0) < 0;
@@ -214,8 +214,9 @@ static int build_constraints(droplet_sim *s, ds_err *err)
 /* Friction of a droplet on its substrate, per vertex 3x3 blocks D:
  * contact-line friction P_cl^T M P_cl (paper Eq. cl_friction_matrix) on the
  * in-plane normal to the line, and Navier slip P^T Q P (Q_ii = eta/l_s A_i)
- * on the tangential velocity of the wetted base.  The sheet is quasi-static
- * (it moves between droplet steps), so G_slip does not enter the solve. */
+ * on the tangential velocity of the wetted base (also along the contact
+ * line).  The sheet takes its own step after the droplet's, so G_slip
+ * does not enter the solve. */
 static void friction_substrate(droplet_sim *s)
 {
     const mesh *m = &s->drop;
@@ -453,6 +454,9 @@ static int sheet_advance(droplet_sim *s, ds_err *err)
         return DS_OK;
     }
     ro.max_iter = SHEET_SUB_ITER;
+    /* 1e-7 of the force scale for a backward-Euler step (the static default
+     * 1e-8 was missed narrowly, |f| 7e-9 after 60 iterations, by the slack
+     * sheet of free lateral edges) */
     ro.rtol = 1e-7;
     ro.prox_c = s->sheet_prox;
     ro.prox_x = s->xsheet_sub;

@@ -1,67 +1,29 @@
 /* wrinkles.c -- mesh-scale ripples of the sheet (include/wrinkles.h). */
 #include "wrinkles.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-/* Solve the n x n system A x = b in place (Gaussian elimination with
- * partial pivoting); 1 if singular. */
-static int solve_dense(int n, double *A, double *b)
-{
-    for (int c = 0; c < n; c++) {
-        int p = c;
-        for (int r = c + 1; r < n; r++)
-            if (fabs(A[r * n + c]) > fabs(A[p * n + c]))
-                p = r;
-        if (fabs(A[p * n + c]) < 1e-300)
-            return 1;
-        if (p != c) {
-            for (int k = 0; k < n; k++) {
-                double t = A[c * n + k];
-                A[c * n + k] = A[p * n + k];
-                A[p * n + k] = t;
-            }
-            double t = b[c];
-            b[c] = b[p];
-            b[p] = t;
-        }
-        for (int r = c + 1; r < n; r++) {
-            double f = A[r * n + c] / A[c * n + c];
-            for (int k = c; k < n; k++)
-                A[r * n + k] -= f * A[c * n + k];
-            b[r] -= f * b[c];
-        }
-    }
-    for (int c = n - 1; c >= 0; c--) {
-        for (int k = c + 1; k < n; k++)
-            b[c] -= A[c * n + k] * b[k];
-        b[c] /= A[c * n + c];
-    }
-    return 0;
-}
-
-/* Least-squares fit of z over the basis functions phi (nb per point) and
- * replacement of z by its residual. */
+/* Least-squares fit of z over the basis functions phi (n x nb, row-major)
+ * by LAPACK's QR (dgels), and replacement of z by its residual.  0, or 1
+ * on failure. */
 static int remove_fit(int n, int nb, const double *phi, double *z)
 {
-    double *A = calloc((size_t)nb * nb, sizeof *A), *r = calloc((size_t)nb, sizeof *r);
-    if (!A || !r) {
-        free(A), free(r);
+    double *A = malloc(sizeof(double) * (size_t)n * nb), *c = malloc(sizeof(double) * (size_t)n);
+    if (!A || !c) {
+        free(A), free(c);
         return 1;
     }
-    for (int i = 0; i < n; i++)
-        for (int a = 0; a < nb; a++) {
-            r[a] += phi[i * nb + a] * z[i];
-            for (int b = 0; b < nb; b++)
-                A[a * nb + b] += phi[i * nb + a] * phi[i * nb + b];
-        }
-    int bad = solve_dense(nb, A, r);
+    memcpy(A, phi, sizeof(double) * (size_t)n * nb);
+    memcpy(c, z, sizeof(double) * (size_t)n);
+    int bad = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', n, nb, 1, A, nb, c, 1) != 0;
     if (!bad)
         for (int i = 0; i < n; i++)
             for (int a = 0; a < nb; a++)
-                z[i] -= r[a] * phi[i * nb + a];
-    free(A), free(r);
+                z[i] -= c[a] * phi[(size_t)i * nb + a];
+    free(A), free(c);
     return bad;
 }
 
