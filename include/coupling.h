@@ -22,6 +22,10 @@ typedef struct sheet_contact {
      * and the Wendland C2 kernel of radius rho over the sheet vertices, CSR
      * per base vertex: sheet vertex, weight, xy gradient of the weight */
     double rho;
+    /* contact-line vertices: elliptic support, rho_t along the line and
+     * rho_n across it (rho_t = 0: the disc of radius rho like the rest) */
+    double rho_t, rho_n;
+    int *cl_prev, *cl_next; /* per base vertex: its contact-line neighbours, or -1 */
     int *sw_start, *sw_vtx, sw_cap;
     double *sw_w, *sw_dw, *sw_tmp;
     int vg;             /* vertex grid vg x vg of cell size >= rho */

@@ -38,6 +38,10 @@ typedef struct ds_params {
                                (--sheet static); 0: implicit Euler of its friction */
     double coupling_radius; /* droplet-sheet transfer radius in sheet edge lengths
                                (--coupling-radius, 0: barycentric in one triangle) */
+    double coupling_line;   /* reach of the contact-line vertices' transfer along the line,
+                               in sheet edge lengths (--coupling-line, 0: the disc; not
+                               given: 2.5, or the radius if that is longer) */
+    int coupling_line_given;
     /* output and execution */
     char out_dir[256];      /* default results/run */
     int threads;            /* 0 = OpenMP default */

@@ -20,6 +20,7 @@ typedef struct scene_summary {
     double hoop_min, ripple_amplitude, ripple_smooth, ripple_rel;
     int wrinkled;
     double contact_radius, aspect_ratio, dtheta_rel, focal_length;
+    double contact_line_z; /* height of the contact line's centre (sheet at rest: z = 0) */
     double footprint_dx, footprint_dy; /* extents of the projected contact line */
     double theta_x_deg, theta_y_deg;   /* theta_macro of the sections along x and y */
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;

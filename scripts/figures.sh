@@ -40,8 +40,9 @@ plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2
      "" u 1:2:3 w labels offset 1,1 notitle, \
      "< awk -F, 'NR>1 && $1==\"rigid-60-radius\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 5 t "rigid 60 deg contact radius (coarse, fine; LU reused)", \
      "" u 1:2:3 w labels offset 1,-1 notitle, \
-     "< awk -F, 'NR>1 && $1==\"lens-h_l\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 9 t "Neumann lens h_l on the sheet (coarse, fine)", \
-     "" u 1:2:3 w labels offset 1,1 notitle
+     "< awk -F, 'NR>1 && $1==\"lens-h_l\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 9 t "Neumann lens h_l on the sheet (coarse, fine; contact-line ellipse)", \
+     "" u 1:2:3 w labels offset 1,1 notitle, \
+     "< awk -F, 'NR>1 && $1==\"lens-h_l-disc\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 8 dt 2 t "Neumann lens h_l, plain disc transfer"
 GP
 fi
 if [ -f results/isotropic/table.csv ]; then
@@ -68,16 +69,21 @@ set datafile separator ","
 set multiplot layout 1,2 title "Droplet-sheet transfer radius (coarse meshes): accuracy of the Neumann lens, stability of the clamped scene"
 set xlabel "coupling radius rho / sheet edge (0 = barycentric)"; set grid; set key top left
 set ylabel "error (relative; angles in deg/100)"
-plot "< awk -F, 'NR>1 && $2==\"lens\" && $3==0' results/coupling/table.csv" u 1:(abs($13)) w lp pt 7 t "|h_l| rel", \
+plot "< awk -F, 'NR>1 && $2==\"lens\" && $3==0 && $20==0' results/coupling/table.csv" u 1:(abs($13)) w lp pt 7 t "|h_l| rel", \
      "" u 1:(abs($14)) w lp pt 5 t "|h_u| rel", \
      "" u 1:(abs($15)/100) w lp pt 9 t "|theta_l| deg/100", \
      "" u 1:(abs($16)/100) w lp pt 11 t "|theta_u| deg/100", \
      "" u 1:(abs($17)) w lp pt 13 t "|a| rel", \
-     "< awk -F, 'NR>1 && $2==\"clamped\" && $3==0' results/coupling/table.csv" u 1:(abs($19-1)) w lp pt 4 lw 2 t "clamped: |aspect - 1| (symmetry)"
+     "< awk -F, 'NR>1 && $2==\"clamped\" && $3==0 && $20==0' results/coupling/table.csv" u 1:(abs($19-1)) w lp pt 4 lw 2 t "clamped: |aspect - 1| (symmetry)", \
+     "< awk -F, 'NR>1 && $2==\"lens\" && $3==0 && $20==2.5' results/coupling/table.csv" u 1:(abs($13)) w p pt 6 ps 2.5 lc rgb "black" t "|h_l| rel, contact-line ellipse (line 2.5)"
 set logscale y; set ylabel "largest shape speed, last quarter of the run (R0/tau0)"
+set key top right font ",9"; set yrange [1e-4:1e4]
 set label 1 "rho = 1: MLS singular (< 3 sheet vertices in reach), exit 3" at graph 0.05, graph 0.06
-plot "< awk -F, 'NR>1 && $3==0 && $2==\"clamped\"' results/coupling/table.csv" u 1:7 w lp pt 7 t "clamped d = 0.02", \
-     "< awk -F, 'NR>1 && $3==0 && $2==\"lens\"' results/coupling/table.csv" u 1:7 w lp pt 5 t "tension lens", \
+plot "< awk -F, 'NR>1 && $3==0 && $20==0 && $2==\"clamped\"' results/coupling/table.csv" u 1:7 w lp pt 7 t "clamped d = 0.02", \
+     "< awk -F, 'NR>1 && $3==0 && $20==0 && $2==\"lens\"' results/coupling/table.csv" u 1:7 w lp pt 5 t "tension lens", \
+     "< awk -F, 'NR>1 && $3==0 && $20==0 && $2==\"thin\"' results/coupling/table.csv" u 1:7 w lp pt 9 t "clamped d = 0.01, 60 deg", \
+     "< awk -F, 'NR>1 && $3==0 && $20==2.5 && $2==\"clamped\"' results/coupling/table.csv" u 1:7 w p pt 6 ps 2.5 lc rgb "black" t "clamped d = 0.02, contact-line ellipse (line 2.5)", \
+     "< awk -F, 'NR>1 && $3==0 && $20==2.5 && $2==\"thin\"' results/coupling/table.csv" u 1:7 w p pt 8 ps 2.5 lc rgb "black" t "clamped d = 0.01, ellipse (rho 1.1 chatters)", \
      5e-3 w l dt 2 t "equilibrium speed tolerance"
 unset multiplot
 GP

@@ -34,15 +34,19 @@ for mesh in coarse fine; do
   fi
 done
 # Neumann lens h_l on the sheet (tension protocol): errors of the runs of
-# make coupling-study (coarse) and make validate (fine, kept in
-# results/coupling/lens_fine_rho1.25), step times of the clamped bench
-for mesh in coarse fine; do
-  d=results/coupling/lens_rho1.25; [ $mesh = fine ] && d=results/coupling/lens_fine_rho1.25
-  b=results/bench/step_clamped_${mesh}_2t.json
-  if [ -f "$d/summary.json" ] && [ -f "$b" ]; then
-    e=$(awk -v h=$(num h_l "$d/summary.json") 'BEGIN { printf "%.6f", h / 0.26792 - 1 }')
-    echo "lens-h_l,sheet_$mesh,$(num dense_n $b),$e,$(num time_per_step_s $b)" >> "$out.tmp"
-    tail -1 "$out.tmp"
-  fi
+# FINE=1 make coupling-study (results/coupling/lens[_fine]_rho1.25*), with
+# the default contact-line ellipse (lens-h_l) and the plain disc
+# (lens-h_l-disc), step times of the clamped bench
+for kern in _line2.5 disc; do
+  for mesh in coarse fine; do
+    d=results/coupling/lens_rho1.25; [ $mesh = fine ] && d=results/coupling/lens_fine_rho1.25
+    name=lens-h_l-disc; [ $kern = disc ] || { d=$d$kern; name=lens-h_l; }
+    b=results/bench/step_clamped_${mesh}_2t.json
+    if [ -f "$d/summary.json" ] && [ -f "$b" ]; then
+      e=$(awk -v h=$(num h_l "$d/summary.json") 'BEGIN { printf "%.6f", h / 0.26792 - 1 }')
+      echo "$name,sheet_$mesh,$(num dense_n $b),$e,$(num time_per_step_s $b)" >> "$out.tmp"
+      tail -1 "$out.tmp"
+    fi
+  done
 done
 mv "$out.tmp" "$out"

@@ -16,7 +16,9 @@ int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err)
     c->tri = malloc(sizeof(int) * (size_t)(c->nbase + 1));
     c->w = malloc(sizeof(double) * 3 * (size_t)(c->nbase + 1));
     c->sw_start = calloc((size_t)(c->nbase + 1), sizeof(int));
-    if (!c->vtx || !c->tri || !c->w || !c->sw_start) {
+    c->cl_prev = malloc(sizeof(int) * (size_t)(c->nbase + 1));
+    c->cl_next = malloc(sizeof(int) * (size_t)(c->nbase + 1));
+    if (!c->vtx || !c->tri || !c->w || !c->sw_start || !c->cl_prev || !c->cl_next) {
         sheet_contact_free(c);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     }
@@ -24,6 +26,15 @@ int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err)
     for (int i = 0; i < drop->nv; i++)
         if (drop->vclass[i] == VTX_BASE || drop->vclass[i] == VTX_CONTACT)
             c->vtx[k++] = i;
+    /* contact-line neighbours of each base vertex (-1: not on the line) */
+    for (k = 0; k < c->nbase; k++) {
+        c->cl_prev[k] = c->cl_next[k] = -1;
+        for (int q = 0; q < drop->ncl; q++)
+            if (drop->cl[q] == c->vtx[k]) {
+                c->cl_prev[k] = drop->cl[(q + drop->ncl - 1) % drop->ncl];
+                c->cl_next[k] = drop->cl[(q + 1) % drop->ncl];
+            }
+    }
     return DS_OK;
 }
 
@@ -36,6 +47,8 @@ void sheet_contact_free(sheet_contact *c)
     free(c->cell_tri);
     free(c->cell_fill);
     free(c->sw_start);
+    free(c->cl_prev);
+    free(c->cl_next);
     free(c->sw_vtx);
     free(c->sw_w);
     free(c->sw_dw);
@@ -124,7 +137,7 @@ static int build_vertex_grid(sheet_contact *c, const mesh *sh, const double *xs)
     double xmin, xmax, ymin, ymax;
     xy_bounds(sh, xs, &xmin, &xmax, &ymin, &ymax);
     double span = fmax(xmax - xmin, ymax - ymin);
-    int g = (int)(span / c->rho);
+    int g = (int)(span / fmax(c->rho, c->rho_t));
     g = g < 1 ? 1 : (g > 512 ? 512 : g);
     if (g * g > c->vcell_cap) {
         free(c->vcell_start);
@@ -176,16 +189,19 @@ static double wendland(double q)
 
 /* Moving-least-squares shape functions with a linear basis at xy point p
  * over the n neighbours nb (positions xs): N_k = phi_k b_k . M^-1 e_1 with
- * b_k = (1, (x_k - p) / rho) and M = sum phi_k b_k b_k^T.  They reproduce
- * linear fields exactly, and are C2 in p (Wendland C2 weights phi).
- * Returns 0, or 1 if M is singular (fewer than three non-collinear
- * neighbours in reach). */
-static int mls_shape(const double *p, int n, const int *nb, const double *xs, double rho,
+ * b_k = (1, A (x_k - p)) and M = sum phi_k b_k b_k^T, phi_k = phi(|A (x_k -
+ * p)|).  A (row-major 2x2) scales the plane to the kernel's support: I/rho
+ * for a disc of radius rho, rows t/rho_t and n/rho_n for an ellipse.  They
+ * reproduce linear fields exactly for any invertible A, and are C2 in p
+ * (Wendland C2 weights phi).  Returns 0, or 1 if M is singular (fewer than
+ * three non-collinear neighbours in reach). */
+static int mls_shape(const double *p, int n, const int *nb, const double *xs, const double A[4],
                      double *N)
 {
     double M[6] = {0}; /* symmetric 3x3: 00 01 02 11 12 22 */
     for (int k = 0; k < n; k++) {
-        double dx = (xs[3 * nb[k]] - p[0]) / rho, dy = (xs[3 * nb[k] + 1] - p[1]) / rho;
+        double ex = xs[3 * nb[k]] - p[0], ey = xs[3 * nb[k] + 1] - p[1];
+        double dx = A[0] * ex + A[1] * ey, dy = A[2] * ex + A[3] * ey;
         double phi = wendland(sqrt(dx * dx + dy * dy));
         M[0] += phi, M[1] += phi * dx, M[2] += phi * dy;
         M[3] += phi * dx * dx, M[4] += phi * dx * dy, M[5] += phi * dy * dy;
@@ -198,7 +214,8 @@ static int mls_shape(const double *p, int n, const int *nb, const double *xs, do
         return 1;
     c0 /= det, c1 /= det, c2 /= det;
     for (int k = 0; k < n; k++) {
-        double dx = (xs[3 * nb[k]] - p[0]) / rho, dy = (xs[3 * nb[k] + 1] - p[1]) / rho;
+        double ex = xs[3 * nb[k]] - p[0], ey = xs[3 * nb[k] + 1] - p[1];
+        double dx = A[0] * ex + A[1] * ey, dy = A[2] * ex + A[3] * ey;
         N[k] = wendland(sqrt(dx * dx + dy * dy)) * (c0 + c1 * dx + c2 * dy);
     }
     return 0;
@@ -210,6 +227,7 @@ static int mls_shape(const double *p, int n, const int *nb, const double *xs, do
 static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
 {
     int nnz = 0;
+    double reach = fmax(c->rho, c->rho_t);
     for (int pass = 0; pass < 2; pass++) {
         nnz = 0;
         for (int k = 0; k < c->nbase; k++) {
@@ -224,7 +242,7 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
                     for (int m = c->vcell_start[cell]; m < c->vcell_start[cell + 1]; m++) {
                         int v = c->vcell_v[m];
                         double dx = p[0] - xs[3 * v], dy = p[1] - xs[3 * v + 1];
-                        if (dx * dx + dy * dy >= c->rho * c->rho)
+                        if (dx * dx + dy * dy >= reach * reach)
                             continue;
                         if (pass)
                             c->sw_vtx[nnz] = v;
@@ -238,16 +256,27 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
             int n = nnz - q0;
             const int *nb = c->sw_vtx + q0;
             double *N = c->sw_w + q0, *G = c->sw_tmp;
+            double A[4] = {1 / c->rho, 0, 0, 1 / c->rho};
+            if (c->rho_t > 0 && c->cl_prev[k] >= 0) {
+                /* contact-line vertex: ellipse, long along the line */
+                const double *a = xd + 3 * c->cl_prev[k], *b = xd + 3 * c->cl_next[k];
+                double tx = b[0] - a[0], ty = b[1] - a[1], tl = sqrt(tx * tx + ty * ty);
+                if (tl > 0) { /* (a collapsed line keeps the disc) */
+                    tx /= tl, ty /= tl;
+                    A[0] = tx / c->rho_t, A[1] = ty / c->rho_t;
+                    A[2] = -ty / c->rho_n, A[3] = tx / c->rho_n;
+                }
+            }
             double hstep = 1e-6 * c->rho, pp[2];
-            if (mls_shape(p, n, nb, xs, c->rho, N))
+            if (mls_shape(p, n, nb, xs, A, N))
                 return 1;
             for (int d = 0; d < 2; d++) {
                 pp[0] = p[0], pp[1] = p[1];
                 pp[d] += hstep;
-                if (mls_shape(pp, n, nb, xs, c->rho, G))
+                if (mls_shape(pp, n, nb, xs, A, G))
                     return 1;
                 pp[d] -= 2 * hstep;
-                if (mls_shape(pp, n, nb, xs, c->rho, G + n))
+                if (mls_shape(pp, n, nb, xs, A, G + n))
                     return 1;
                 for (int q = 0; q < n; q++)
                     c->sw_dw[2 * (q0 + q) + d] = (G[q] - G[n + q]) / (2 * hstep);

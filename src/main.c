@@ -26,7 +26,7 @@ static void print_help(FILE *fp)
         "                [--lateral clamped|controlled|free] [--tension T] [--mode L --amplitude A]\n"
         "                [--mesh coarse|fine] [--drop-mesh FILE] [--sheet-mesh FILE]\n"
         "                [--dt DT] [--t-end T] [--t-relax T] [--strain-rate R]\n"
-        "                [--scheme implicit|explicit] [--coupling-radius R]\n"
+        "                [--scheme implicit|explicit] [--coupling-radius R] [--coupling-line L]\n"
         "                [--sheet implicit|static] [--factor reuse|fresh]\n"
         "                [--out DIR] [--threads N] [--quiet]\n"
         "  dropsheet bench --mesh coarse|fine --steps N [--protocol P] [--threads N]\n"
@@ -59,7 +59,10 @@ static void print_help(FILE *fp)
         "  --sheet S        implicit (Euler step of the sheet friction, default) or\n"
         "                   static (relaxed to equilibrium every step)\n"
         "  --coupling-radius R  droplet-sheet transfer radius in sheet edge lengths\n"
-        "                   (default 1.25; 0: barycentric in the sheet triangle)\n"
+        "                   (default %g; 0: barycentric in the sheet triangle)\n"
+        "  --coupling-line L  reach of the contact-line vertices' transfer along the\n"
+        "                   line, in sheet edge lengths, >= R (default %g or R if longer;\n"
+        "                   0: the disc)\n"
         "  --t-relax T      relaxation before stretching, >= 0 (default %g)\n"
         "  --strain-rate R  de/dt while stretching, > 0 (default %g)\n"
         "\n"
@@ -77,7 +80,8 @@ static void print_help(FILE *fp)
         "exit status: 0 success, 2 invalid input, 3 numerical failure.\n",
         params_protocol_name(d.protocol), d.theta_eq_deg, d.thickness, d.strain,
         params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.t_end,
-        d.t_relax, d.strain_rate, d.out_dir, d.threads, d.steps);
+        d.coupling_radius, d.coupling_line, d.t_relax, d.strain_rate, d.out_dir, d.threads,
+        d.steps);
 }
 
 /* The message as one line, whatever a callee put into it. */

@@ -30,6 +30,7 @@ void params_defaults(ds_params *p)
     p->lateral = LATERAL_CLAMPED;
     p->tension = 2.0;
     p->coupling_radius = 1.25;
+    p->coupling_line = 2.5;
     p->mode_l = 2;
     p->amplitude = 0.05;
     p->fine = 0;
@@ -289,6 +290,14 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         return check_range(o, v, x == 0.0 || (x >= 1.0 && x <= 4.0),
                            "0 (barycentric) or in [1, 4] sheet edge lengths", err);
     }
+    if (strcmp(o, "--coupling-line") == 0) {
+        DS_TRY(parse_double(o, v, &x, err));
+        p->coupling_line = x;
+        p->coupling_line_given = 1;
+        return check_range(o, v, x == 0.0 || (x >= 1.0 && x <= 6.0),
+                           "0 (the disc of --coupling-radius) or in [1, 6] sheet edge lengths",
+                           err);
+    }
     if (strcmp(o, "--scheme") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "explicit") == 0) {
             p->explicit_step = strcmp(v, "explicit") == 0;
@@ -364,6 +373,13 @@ static int finish(ds_params *p, int have_protocol, ds_err *err)
         return DS_FAIL(err, DS_EINPUT,
                        "run needs --protocol P (clamped, isotropic, uniaxial, rigid, tension, "
                        "free-drop)");
+    if (!p->coupling_line_given && p->coupling_line < p->coupling_radius)
+        p->coupling_line = p->coupling_radius; /* the disc: nothing longer along the line */
+    if (p->coupling_line > 0 && p->coupling_line < p->coupling_radius)
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --coupling-line: %g is shorter than --coupling-radius %g (the "
+                       "contact-line support is long along the line)",
+                       p->coupling_line, p->coupling_radius);
     if (p->drop_mesh[0])
         DS_TRY(check_readable("--drop-mesh", p->drop_mesh, err));
     if (p->sheet_mesh[0])

@@ -177,6 +177,7 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     double nan = NAN;
     out->h_l = out->h_u = out->h = out->theta_l_deg = out->theta_u_deg = nan;
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
+    out->contact_line_z = nan;
     out->theta_micro_base_deg = nan;
     out->hoop_min = out->ripple_amplitude = out->ripple_smooth = out->ripple_rel = nan;
     out->wrinkled = 0;
@@ -208,6 +209,7 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     if (s->sheet)
         measure_ripples(s, mt.contact_radius, out);
     out->contact_radius = mt.contact_radius;
+    out->contact_line_z = mt.centre[2];
     out->aspect_ratio = mt.aspect_ratio;
     out->footprint_dx = mt.dx;
     out->footprint_dy = mt.dy;
@@ -254,6 +256,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
         out_json_bool(&j, "wrinkled", sum->wrinkled);
     }
     out_json_num(&j, "contact_radius", sum->contact_radius);
+    out_json_num(&j, "contact_line_z", sum->contact_line_z);
     out_json_num(&j, "aspect_ratio", sum->aspect_ratio);
     out_json_num(&j, "footprint_dx", sum->footprint_dx);
     out_json_num(&j, "footprint_dy", sum->footprint_dy);

@@ -42,6 +42,10 @@ static int sheet_setup(droplet_sim *s, ds_err *err)
     }
     s->sheet_h = hsum / (sm->ne > 0 ? sm->ne : 1);
     s->contact.rho = s->p->coupling_radius * s->sheet_h;
+    /* contact-line vertices: an ellipse, rho across the line, coupling_line
+     * along it (docs/model.md section 8) */
+    s->contact.rho_n = s->contact.rho;
+    s->contact.rho_t = s->p->coupling_line > 0 ? s->p->coupling_line * s->sheet_h : 0;
     return sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err);
 }
 

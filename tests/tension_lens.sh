@@ -2,12 +2,21 @@
 # Neumann lens (issue: the elastic sheet): a droplet of V = 2 pi/3 with
 # theta_eq = 90 deg on a sheet of constant tension T = 2 (protocol tension)
 # relaxes to the exact lens: theta_u = 75.522, lower cap angle 28.955 deg,
-# contact radius 1.03763, h_u = 0.80375, h_l = 0.26792.
-# make test: coarse meshes, 6 % / 1.5 deg (the smooth transfer rounds the
-# ridge under the line over ~2 sheet edges: first order in h, measured
-# h_l -5.0 % coarse, -2.4 % fine; docs/model.md section 8).
+# contact radius 1.03763, h_u = 0.80375, h_l = 0.26792, and the sheet
+# outside flat at the height of its clamped edges, so the contact line at
+# z = 0, the droplet's top at 0.80375 and its bottom at -0.26792.
+# make test: coarse meshes, 6 % / 1.5 deg (the transfer rounds the ridge
+# under the line over its width across the line: first order in h; with
+# the default contact-line ellipse h_l is -4.2 % coarse, -1.9 % fine;
+# docs/model.md section 8).
 # make validate (DS_VALIDATE): also the fine meshes at the issue's 2 % / 1 deg,
-# and every error must shrink from coarse to fine.
+# and the errors must shrink from coarse to fine:
+#  - tension_lens_geometry_converges: the droplet's absolute geometry, the
+#    heights of its contact line, top and bottom and its contact radius;
+#  - tension_lens_converges: a, h_l and theta_l.  h_u (= top - contact line)
+#    and theta_u are differences of the geometric errors, which cancel on
+#    the coarse meshes (top -0.005, contact line -0.008) and add on the fine
+#    ones (+0.002, -0.004); their trend is printed, not required.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -20,7 +29,7 @@ lens() { # mesh tol dtol -> prints checks, writes $tmp/err_<mesh>
   wall=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then echo "FAIL tension_lens_$mesh: exit status $rc"; return; fi
   s="$tmp/$mesh/summary.json"
-  awk -v a=$(num contact_radius "$s") -v hu=$(num h_u "$s") -v hl=$(num h_l "$s") \
+  awk -v a=$(num contact_radius "$s") -v hu=$(num h_u "$s") -v hl=$(num h_l "$s") -v zc=$(num contact_line_z "$s") \
       -v tu=$(num theta_u_deg "$s") -v tl=$(num theta_l_deg "$s") -v tol=$tol -v dtol=$dtol \
       -v mesh=$mesh -v wall=$wall -v steps=$(num steps "$s") -v ef="$tmp/err_$mesh" 'BEGIN {
     ae = 1.03763; hue = 0.80375; hle = 0.26792; tue = 75.522; tle = 28.955
@@ -32,16 +41,24 @@ lens() { # mesh tol dtol -> prints checks, writes $tmp/err_<mesh>
     printf "%s tension_lens_angles_%s: theta_u=%.3f (exact %.3f) theta_l=%.3f (exact %.3f), tol %.1f deg\n",
       okt ? "PASS" : "FAIL", mesh, tu, tue, tl, tle, dtol
     a1 = e1 < 0 ? -e1 : e1; a3 = e3 < 0 ? -e3 : e3; du = tu - tue; dl = tl - tle
-    printf "%g %g %g %g\n", a1, a3, du < 0 ? -du : du, dl < 0 ? -dl : dl > ef
+    a2 = e2 < 0 ? -e2 : e2
+    # absolute geometry: contact line, top, bottom (exact 0, h_u, -h_l)
+    zt = zc + hu - hue; zb = zc - hl + hle
+    printf "INFO tension_lens_geometry_%s: contact line z %+.5f, top %+.5f, bottom %+.5f against the exact lens\n", mesh, zc, zt, zb
+    printf "%g %g %g %g %g %g %g %g\n", a1, a3, du < 0 ? -du : du, dl < 0 ? -dl : dl, a2,
+      zc < 0 ? -zc : zc, zt < 0 ? -zt : zt, zb < 0 ? -zb : zb > ef
   }'
 }
 lens coarse 0.06 1.5
 if [ -n "${DS_VALIDATE:-}" ]; then
   lens fine 0.02 1.0
   if [ -f "$tmp/err_coarse" ] && [ -f "$tmp/err_fine" ]; then
-    read c1 c3 cu cl < "$tmp/err_coarse"; read f1 f3 fu fl < "$tmp/err_fine"
-    awk -v c1=$c1 -v c3=$c3 -v cu=$cu -v cl=$cl -v f1=$f1 -v f3=$f3 -v fu=$fu -v fl=$fl 'BEGIN {
-      printf "%s tension_lens_converges: |err| coarse -> fine: a %.4f -> %.4f, h_l %.4f -> %.4f, theta_u %.3f -> %.3f, theta_l %.3f -> %.3f\n",
-        (f1 < c1 && f3 < c3 && fu < cu && fl < cl) ? "PASS" : "FAIL", c1, f1, c3, f3, cu, fu, cl, fl }'
+    read c1 c3 cu cl c2 cz ct cb < "$tmp/err_coarse"; read f1 f3 fu fl f2 fz ft fb < "$tmp/err_fine"
+    awk -v c1=$c1 -v c3=$c3 -v cu=$cu -v cl=$cl -v c2=$c2 -v f1=$f1 -v f3=$f3 -v fu=$fu -v fl=$fl -v f2=$f2 'BEGIN {
+      printf "%s tension_lens_converges: |err| coarse -> fine: a %.4f -> %.4f, h_l %.4f -> %.4f, theta_l %.3f -> %.3f (not required: h_u %.4f -> %.4f, theta_u %.3f -> %.3f)\n",
+        (f1 < c1 && f3 < c3 && fl < cl) ? "PASS" : "FAIL", c1, f1, c3, f3, cl, fl, c2, f2, cu, fu }'
+    awk -v c1=$c1 -v cz=$cz -v ct=$ct -v cb=$cb -v f1=$f1 -v fz=$fz -v ft=$ft -v fb=$fb 'BEGIN {
+      printf "%s tension_lens_geometry_converges: |err| coarse -> fine: contact line z %.5f -> %.5f, top %.5f -> %.5f, bottom %.5f -> %.5f, a %.4f -> %.4f\n",
+        (fz < cz && ft < ct && fb < cb && f1 < c1) ? "PASS" : "FAIL", cz, fz, ct, ft, cb, fb, c1, f1 }'
   fi
 fi

@@ -41,10 +41,18 @@ static double height_at(sheet_contact *c, mesh *drop, double *xd, int k, const d
     return z;
 }
 
-static void run(double rho_edges, mesh *drop, mesh *sh)
+/* rho_edges: transfer radius; line_edges > 0: contact-line vertices use
+ * the ellipse rho_edges across x line_edges along the line (both in mean
+ * sheet edge lengths) */
+static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh)
 {
-    char tag[32];
-    snprintf(tag, sizeof tag, rho_edges > 0 ? "smooth%.2g" : "barycentric", rho_edges);
+    char tag[48];
+    if (rho_edges <= 0)
+        snprintf(tag, sizeof tag, "barycentric");
+    else if (line_edges > 0)
+        snprintf(tag, sizeof tag, "smooth%.3g_line%.3g", rho_edges, line_edges);
+    else
+        snprintf(tag, sizeof tag, "smooth%.3g", rho_edges);
     int nvs = sh->nv, nvd = drop->nv;
     double *xs = malloc(sizeof(double) * 3 * (size_t)nvs);
     double *xd = malloc(sizeof(double) * 3 * (size_t)nvd);
@@ -58,7 +66,8 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
     sheet_contact c;
     ds_err err = {0};
     sheet_contact_init(&c, drop, &err);
-    c.rho = rho_edges * hsum / sh->ne;
+    c.rho = c.rho_n = rho_edges * hsum / sh->ne;
+    c.rho_t = line_edges * hsum / sh->ne;
 
     /* a tilted plane z = 0.1 x - 0.05 y + 0.02 */
     for (int v = 0; v < nvs; v++)
@@ -111,8 +120,11 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
         nb[i] = (i % 3 == 2) ? -1.0 : 0.0;
     sheet_contact_normals(&c, sh, xs, nb);
     double eg = 0;
-    int tested = 0;
-    for (int k = 0; k < c.nbase && c.rho > 0; k += 7) {
+    int tested = 0, tested_cl = 0;
+    for (int k = 0; k < c.nbase && c.rho > 0; k++) {
+        if (k % 7 != 0 && c.cl_prev[k] < 0)
+            continue; /* every 7th base vertex and the whole contact line */
+        tested_cl += c.cl_prev[k] >= 0;
         const double *p0 = xd + 3 * c.vtx[k];
         double hstep = 1e-6, p[2];
         p[0] = p0[0] + hstep, p[1] = p0[1];
@@ -131,9 +143,10 @@ static void run(double rho_edges, mesh *drop, mesh *sh)
     }
     sheet_contact_locate(&c, drop, xd, sh, xs, &err);
     if (c.rho > 0)
-        check(tested > 5 && eg < 1e-7, "coupling_normal_is_height_gradient",
-              "%s: %d points, max |n - grad z / |.|| = %.2e (central differences, h = 1e-6)", tag,
-              tested, eg);
+        check(tested > 5 && tested_cl > 5 && eg < 1e-7, "coupling_normal_is_height_gradient",
+              "%s: %d points (%d on the contact line), max |n - grad z / |.|| = %.2e (central "
+              "differences, h = 1e-6)",
+              tag, tested, tested_cl, eg);
 
     /* power: f . (W v) = (W^T f) . v for random f, v */
     double *v = malloc(sizeof(double) * 3 * (size_t)nvs);
@@ -176,9 +189,10 @@ int main(void)
         check(0, "coupling_meshes", "%s", err.msg);
         return test_summary();
     }
-    run(0.0, &drop, &sh);
-    run(1.25, &drop, &sh);
-    run(2.0, &drop, &sh);
+    run(0.0, 0.0, &drop, &sh);
+    run(1.25, 0.0, &drop, &sh);
+    run(2.0, 0.0, &drop, &sh);
+    run(1.25, 2.5, &drop, &sh); /* the default: elliptic on the contact line */
     mesh_free(&drop);
     mesh_free(&sh);
     return test_summary();

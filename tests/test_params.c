@@ -117,6 +117,17 @@ static void good_lines_parse(const char *self)
     check(rc == DS_OK && p.tension == 3.5 && p.theta_eq_deg == 10.0, "tension_line_parses",
           "rc %d T %g theta %g", rc, p.tension, p.theta_eq_deg);
 
+    /* the contact-line ellipse: 2.5 edges along the line, never shorter
+     * than the radius across it unless asked (then exit 2) */
+    rc = parse_line("run --protocol clamped", &p, &err);
+    double line_default = p.coupling_line;
+    rc |= parse_line("run --protocol clamped --coupling-radius 3", &p, &err);
+    double line_wide = p.coupling_line;
+    rc |= parse_line("run --protocol clamped --coupling-radius 2 --coupling-line 0", &p, &err);
+    check(rc == DS_OK && line_default == 2.5 && line_wide == 3.0 && p.coupling_line == 0.0,
+          "coupling_line_defaults", "rc %d, default %g, with radius 3 %g, disc %g", rc,
+          line_default, line_wide, p.coupling_line);
+
     rc = parse_line("--help", &p, &err);
     check(rc == DS_OK && p.command == CMD_HELP, "help_parses", "rc %d", rc);
     rc = parse_line("run --protocol clamped --help", &p, &err);
