@@ -507,6 +507,10 @@ static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
             s->u1[3 * i + a] =
                 is_base(m, i) ? s->F[3 * i + a] + s->pressure * s->work[3 * i + a] : 0.0;
     sheet_contact_transfer(&s->contact, &sh->m, s->u1, s->fsheet);
+    double ramp = (s->t + s->dt_last) / SHEET_LOAD_RAMP;
+    if (ramp < 1)
+        for (int k = 0; k < 3 * sh->nv; k++)
+            s->fsheet[k] *= ramp;
     memcpy(s->xsheet_old, sh->x, sizeof(double) * 3 * (size_t)sh->nv);
     DS_TRY(sheet_advance(s, err));
     sheet_contact_follow(&s->contact, &sh->m, s->xsheet_old, sh->x, s->x);
