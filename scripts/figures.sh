@@ -94,10 +94,11 @@ set terminal pngcairo size 700,450 font ",11"
 set output "results/figures/uniaxial_aspect.png"
 set termoption noenhanced
 set datafile separator ","
-set style data histograms; set style fill solid 0.6; set boxwidth 0.6
-set ylabel "contact-line aspect ratio dx/dy"; set yrange [1:*]; set grid y
-set title "Uniaxial stretch e = 0.15, d = 0.02, Young angle 90 deg, coarse"
-plot "results/uniaxial/table.csv" every ::1 u 5:xtic(1) t "lateral edges"
+set style data histograms; set style histogram clustered gap 1; set style fill solid 0.6
+set ylabel "contact-line aspect ratio dx/dy"; set yrange [1:*]; set grid y; set key top left
+set title "Uniaxial stretch e = 0.15, d = 0.02, Young angle 90 deg"
+plot "< awk -F, 'NR>1 && $15==\"coarse\"' results/uniaxial/table.csv" u 5:xtic(1) t "coarse meshes", \
+     "< awk -F, 'NR>1 && $15==\"fine\"' results/uniaxial/table.csv" u 5 t "fine meshes"
 GP
 fi
 ls results/figures
