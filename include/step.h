@@ -96,7 +96,8 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
 #define DT_IMPLICIT 20.0
 /* Start-up of the sheet scenes (docs/model.md section 8): the droplet's
  * load on the sheet grows linearly from 0 to full over this time (tau0),
- * the initial relaxation t_relax of the protocols.  The sheet answers its
+ * equal to the default relaxation t_relax before stretching (a constant,
+ * not --t-relax).  The sheet answers its
  * load at once (quasi-static), the viscous droplet does not: a load applied
  * in one step lifts the contact line of a slack sheet (free lateral edges)
  * by ~0.1 while the cap above it stays, and folds the cap's first row of
