@@ -97,11 +97,10 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
 /* Start-up of the sheet scenes (docs/model.md section 8): the droplet's
  * load on the sheet grows linearly from 0 to full over this time (tau0),
  * equal to the default relaxation t_relax before stretching (a constant,
- * not --t-relax).  The sheet answers its
- * load at once (quasi-static), the viscous droplet does not: a load applied
- * in one step lifts the contact line of a slack sheet (free lateral edges)
- * by ~0.1 while the cap above it stays, and folds the cap's first row of
- * triangles on the fine mesh. */
+ * not --t-relax).  The sheet answers its load at once (quasi-static), the
+ * viscous droplet does not: a load applied in one step lifts the contact
+ * line of a slack sheet (free lateral edges) by ~0.1 while the cap above
+ * it stays, and folds the cap's first row of triangles on the fine mesh. */
 #define SHEET_LOAD_RAMP 0.05
 
 #endif
