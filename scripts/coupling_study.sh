@@ -7,9 +7,9 @@
 # against the exact lens), the coarse clamped scene (d = 0.02, theta_eq =
 # 90) and the thinnest clamped one ("thin": d = 0.01, theta_eq = 60; FINE=1
 # adds the fine lens for rho 1.25 and the ellipses): largest shape speed
-# over the last quarter of the run (a chattering contact line shows here), its footprint aspect ratio (1 by symmetry: the
-# departure is the contact line pinned by the sheet's mesh), steps, wall
-# time -> results/coupling/table.csv.  REUSE=1 re-reads existing runs.
+# over the last quarter of the run (a chattering contact line shows here),
+# its footprint aspect ratio (1 by symmetry: the departure is the contact
+# line pinned by the sheet's mesh), steps, wall time -> results/coupling/table.csv.  REUSE=1 re-reads existing runs.
 set -u
 bin=${DROPSHEET:-./bin/dropsheet}
 out=results/coupling

@@ -35,7 +35,7 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
     (tM1 > 90 && tM2 > 90) ? "PASS" : "FAIL", tM1, tM2
   # against the sheet surface at the line; the coarse sheet resolves the
   # ridge under the line over ~2 edges, which costs a few degrees, first
-  # order in h (86.5 coarse, 88.2 fine at d = 0.02; docs/model.md)
+  # order in h (86.5 coarse, 88.0 fine at d = 0.02; docs/model.md)
   printf "%s clamped_micro_angle_near_young: theta_micro %.2f, %.2f (within 6 deg of 90)\n",
     (tm1 - 90 < 6 && 90 - tm1 < 6 && tm2 - 90 < 6 && 90 - tm2 < 6) ? "PASS" : "FAIL", tm1, tm2
   printf "%s isotropic_stretch_lifts_droplet: h_l %.4f (clamped d=0.02) -> %.4f (e=0.05)\n",
@@ -51,3 +51,16 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
   printf "%s sheet_scenes_conserve_volume: relative volume error %.2e, %.2e (< 1e-6)\n",
     (dv1 < 1e-6 && -dv1 < 1e-6 && dv2 < 1e-6 && -dv2 < 1e-6) ? "PASS" : "FAIL", dv1, dv2
 }'
+# Start-up on the fine meshes with free lateral edges (docs/model.md section
+# 8, the load ramp): the slack sheet answers the droplet's first load at
+# once; applied in one step it lifted the contact line past the cap's first
+# row of vertices and the run stopped with exit 3 at its second step.  Four
+# steps (~20 s) must run and keep the droplet's triangles sound.
+"$bin" run --protocol uniaxial --lateral free --thickness 0.02 --theta-eq 90 --strain 0.15 \
+  --mesh fine --t-end 0.008 --quiet --out "$tmp/fine_free" 2> "$tmp/fine_free.err"
+rc=$?
+ma=$(num min_angle_deg "$tmp/fine_free/summary.json" 2>/dev/null)
+st=$(num steps "$tmp/fine_free/summary.json" 2>/dev/null)
+awk -v rc=$rc -v ma="${ma:-0}" -v st="${st:-0}" -v why="$(head -1 "$tmp/fine_free.err")" 'BEGIN {
+  printf "%s sheet_startup_fine_free_edges: exit %d after %d steps, smallest droplet angle %.1f deg (> 10) %s\n",
+    (rc == 0 && st >= 3 && ma > 10) ? "PASS" : "FAIL", rc, st, ma, why }'
