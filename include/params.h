@@ -33,7 +33,9 @@ typedef struct ds_params {
     double strain_rate;     /* de/dt of the stretching stage */
     int explicit_step;      /* 1: explicit Euler (--scheme explicit), 0: semi-implicit */
     int factor_fresh;       /* 1: factor the enhanced system every solve (--factor fresh);
-                               0: reuse an earlier factorisation with checked refinement */
+                               0: reuse an earlier factorisation as GMRES preconditioner */
+    int lu_mixed;           /* 1: single-precision LU refined in double (--lu mixed), falling
+                               back to the double LU; 0: double LU (--lu double) */
     int sheet_static;       /* 1: sheet relaxed to equilibrium every step
                                (--sheet static); 0: implicit Euler of its friction */
     double coupling_radius; /* droplet-sheet transfer radius in sheet edge lengths

@@ -54,8 +54,10 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
 /* The metrics a user reads after `make run`, a few lines. */
 void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp);
 
-/* `dropsheet bench` JSON (SPEC section 7), including a bare dgetrf of a
- * random matrix of the same order timed in this process. */
+/* `dropsheet bench` JSON (SPEC section 7): the per-step breakdown, and
+ * LAPACKE dgetrf, the own LU, the mixed solve and dgemm timed in this
+ * process on copies of the last step's K (null with --factor fresh, which
+ * factors K in place). */
 int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FILE *fp,
                       ds_err *err);
 

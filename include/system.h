@@ -39,6 +39,9 @@ int constraints_begin(constraints *c, double rate);
 int constraints_push(constraints *c, int idx, double val);
 void constraints_free(constraints *c);
 
+/* Kind of the factors kept in an enhanced_system. */
+enum { ES_LU_NONE = 0, ES_LU_DOUBLE = 1, ES_LU_SINGLE = 2 };
+
 typedef struct enhanced_system {
     int nu, m, n;     /* velocity unknowns, multipliers, order */
     int n_cap;
@@ -47,22 +50,51 @@ typedef struct enhanced_system {
     double *sol;      /* n */
     int *ipiv;        /* n */
     double *gc, *gD;  /* n each: rank-one parts of the deflated X (work) */
-    double rcond;     /* reciprocal condition number (inf-norm) of the last factored K */
+    int *dlist;       /* nv: vertices whose friction block D is not zero (work) */
+    double rcond;     /* reciprocal condition number (inf-norm) of the last factored K,
+                       * set by enhanced_system_rcond (not by every solve) */
     double t_assemble, t_factor; /* seconds spent in the last call */
-    /* factorisation reuse (reuse != 0): the LU factors of an earlier K are
-     * kept and used for iterative refinement on the current K; a solve is
-     * accepted only when its residual passes the backward-error test of
-     * enhanced_system_solve, otherwise K is factored afresh */
-    int reuse;
-    double *LU;       /* n_cap^2: factors of the last factored K (column-major K^T) */
+    double t_assemble_sum, t_solve_sum; /* ... summed over all calls */
+    long n_solves;
+    /* Solver (docs/model.md, "Solving the enhanced system"):
+     * lu_mixed = 0: a fresh solve factors K in double (dense_lu_dgetrf);
+     * lu_mixed = 1: single-precision factors refined in double to the
+     *   backward error REFINE_TOL (dense_lu_mixed_solve), falling back to
+     *   the double LU when that fails.
+     * reuse != 0: the factors of an earlier K are kept and precondition
+     * GMRES on the current K; a solve is accepted only at the same
+     * backward error, and K is factored afresh when the cost model says
+     * reuse no longer pays (the last reuse cost more than the average
+     * solve since the factorisation) or GMRES passes the break-even (its
+     * time exceeds that of a fresh factorisation). */
+    int reuse, lu_mixed;
+    int mixed_maxit;  /* corrections allowed to the mixed refinement (default 10;
+                       * environment DROPSHEET_MIXED_MAXIT overrides, 0 forces
+                       * the fallback: a test hook) */
+    int trace;        /* environment DROPSHEET_SOLVER_TRACE=1: one line per solve on stderr */
+    int k_factored;   /* K holds its own double factors (fresh mode, in place) */
+    double *LU;       /* n_cap^2: double factors of the last factored K (column-major K^T) */
+    float *LUs;       /* n_cap^2: single factors of it (lu_mixed) */
     int *lu_ipiv;
-    int lu_n;         /* order of those factors, 0: none */
+    int lu_n, lu_kind; /* order and kind (ES_LU_*) of the kept factors; 0: none */
+    double lu_anorm;  /* |K|_inf of the factored K */
     double *res;      /* n: residual work */
-    int last_iters;   /* refinement iterations of the last solve (0: fresh factor) */
+    double *V, *Z, *H; /* GMRES work: Krylov basis, preconditioned basis, Hessenberg */
+    float *fwork;     /* n: single-precision right-hand side */
+    double *mwork;    /* dense_lu_mixed_work(n_cap) */
+    double xnorm;     /* |x|_inf of the last solution */
+    int last_iters;   /* GMRES iterations of the last solve (0: fresh factor) */
     int last_fresh;   /* the last solve factored K */
+    int last_corrections; /* refinement corrections of the last mixed fresh solve */
     long n_fresh, n_reused; /* solves with a fresh / a reused factorisation */
-    int reuse_wait, reuse_backoff; /* solves to wait before the next reuse attempt */
-    int lu_age;       /* solves since the kept factors were computed */
+    long gmres_iters;  /* over all reusing solves */
+    int gmres_iters_max;
+    long gmres_abandoned; /* GMRES runs stopped at the break-even (then factored) */
+    long mixed_solves, mixed_corrections, mixed_fallbacks;
+    /* cost model: seconds of the last fresh solve, of the current cycle
+     * (fresh solve + reusing solves since) and of the last reusing solve */
+    double cost_fresh, cost_cycle, cost_last_reuse;
+    int cycle_solves;
 } enhanced_system;
 
 void enhanced_system_init(enhanced_system *s);
@@ -89,10 +121,15 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
                              double beta, const double *ghat, const double *F,
                              const constraints *c, ds_err *err);
 
-/* Factor by LU (LAPACKE dgetrf), estimate the condition number, solve.
- * u (3nv) and lambda (m) receive the solution.  DS_ENUMERIC on a singular
- * matrix or non-finite solution. */
+/* Solve K x = b (see the struct for the solver); u (3nv) and lambda (m)
+ * receive the solution.  DS_ENUMERIC on a singular matrix or non-finite
+ * solution. */
 int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err *err);
+
+/* Reciprocal condition number (inf-norm of K) estimated from the factors of
+ * the last factored K (dgecon, or sgecon of single factors); factors the
+ * current K when none are kept.  Also stored in s->rcond.  NaN: no matrix. */
+double enhanced_system_rcond(enhanced_system *s);
 
 /* Jump coefficients from the rigid-mode identity: c_i = -sum_j Y_ij (3x3),
  * so that (C_d + Y) annihilates translations exactly (SPEC section 4). */

@@ -27,7 +27,7 @@ static void print_help(FILE *fp)
         "                [--mesh coarse|fine] [--drop-mesh FILE] [--sheet-mesh FILE]\n"
         "                [--dt DT] [--t-end T] [--t-relax T] [--strain-rate R]\n"
         "                [--scheme implicit|explicit] [--coupling-radius R] [--coupling-line L]\n"
-        "                [--sheet implicit|static] [--factor reuse|fresh]\n"
+        "                [--sheet implicit|static] [--factor reuse|fresh] [--lu double|mixed]\n"
         "                [--out DIR] [--threads N] [--quiet]\n"
         "  dropsheet bench --mesh coarse|fine --steps N [--protocol P] [--threads N]\n"
         "  dropsheet --help | --version\n"
@@ -54,8 +54,12 @@ static void print_help(FILE *fp)
         "  --dt DT          fixed time step, >= 0; 0 = automatic stable step (default %g)\n"
         "  --t-end T        end time, > 0; the run stops earlier at equilibrium (default %g)\n"
         "  --scheme S       implicit (semi-implicit capillary step, default) or explicit\n"
-        "  --factor F       reuse (an earlier LU, refined to backward error 1e-12 on the\n"
-        "                   current matrix, default) or fresh (dgetrf every solve)\n"
+        "  --factor F       reuse (an earlier LU preconditions GMRES to backward error\n"
+        "                   1e-12 on the current matrix; refactored when that no longer\n"
+        "                   pays, default) or fresh (a new LU every solve)\n"
+        "  --lu L           double (LU in double precision) or mixed (single-precision LU\n"
+        "                   refined in double to the same backward error, the double LU\n"
+        "                   where that fails) (default %s)\n"
         "  --sheet S        implicit (Euler step of the sheet friction, default) or\n"
         "                   static (relaxed to equilibrium every step)\n"
         "  --coupling-radius R  droplet-sheet transfer radius in sheet edge lengths\n"
@@ -76,12 +80,13 @@ static void print_help(FILE *fp)
         "  --help, --version\n"
         "\n"
         "bench also accepts the scene and time options of run and prints one JSON object\n"
-        "on stdout (per-step timings and a bare dgetrf of the same order).\n"
+        "on stdout (per-step timings; dgetrf, own LU and mixed solve of the step's own\n"
+        "matrix and dgemm at its order, timed in the same process).\n"
         "exit status: 0 success, 2 invalid input, 3 numerical failure.\n",
         params_protocol_name(d.protocol), d.theta_eq_deg, d.thickness, d.strain,
         params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.t_end,
-        d.coupling_radius, d.coupling_line, d.t_relax, d.strain_rate, d.out_dir, d.threads,
-        d.steps);
+        d.lu_mixed ? "mixed" : "double", d.coupling_radius, d.coupling_line, d.t_relax,
+        d.strain_rate, d.out_dir, d.threads, d.steps);
 }
 
 /* The message as one line, whatever a callee put into it. */

@@ -276,6 +276,13 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         }
         return DS_FAIL(err, DS_EINPUT, "option --factor: unknown choice '%s' (reuse, fresh)", v);
     }
+    if (strcmp(o, "--lu") == 0) {
+        if (strcmp(v, "double") == 0 || strcmp(v, "mixed") == 0) {
+            p->lu_mixed = strcmp(v, "mixed") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --lu: unknown choice '%s' (double, mixed)", v);
+    }
     if (strcmp(o, "--sheet") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "static") == 0) {
             p->sheet_static = strcmp(v, "static") == 0;

@@ -1,10 +1,13 @@
 /* system.c -- the enhanced friction system, paper Eq. (dynamic_enhanced). */
 #include "system.h"
 
+#include "dense_lu.h"
+
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -69,9 +72,19 @@ void constraints_free(constraints *c)
     memset(c, 0, sizeof *c);
 }
 
-void enhanced_system_init(enhanced_system *s) { memset(s, 0, sizeof *s); }
+void enhanced_system_init(enhanced_system *s)
+{
+    memset(s, 0, sizeof *s);
+    s->mixed_maxit = 10;
+    const char *e = getenv("DROPSHEET_MIXED_MAXIT");
+    if (e && *e)
+        s->mixed_maxit = atoi(e);
+    e = getenv("DROPSHEET_SOLVER_TRACE");
+    s->trace = e && *e && *e != '0';
+    s->rcond = NAN;
+}
 
-void enhanced_system_free(enhanced_system *s)
+static void free_arrays(enhanced_system *s)
 {
     free(s->K);
     free(s->b);
@@ -79,36 +92,50 @@ void enhanced_system_free(enhanced_system *s)
     free(s->ipiv);
     free(s->gc);
     free(s->gD);
+    free(s->dlist);
     free(s->LU);
+    free(s->LUs);
     free(s->lu_ipiv);
     free(s->res);
+    free(s->V);
+    free(s->Z);
+    free(s->H);
+    free(s->fwork);
+    free(s->mwork);
+}
+
+void enhanced_system_free(enhanced_system *s)
+{
+    free_arrays(s);
     memset(s, 0, sizeof *s);
 }
+
+/* GMRES restart length: the notes measured 8-27 iterations to 1e-13 */
+#define GM_M 40
 
 static int ensure_size(enhanced_system *s, int n)
 {
     if (n <= s->n_cap)
         return 0;
-    free(s->K);
-    free(s->b);
-    free(s->sol);
-    free(s->ipiv);
-    free(s->gc);
-    free(s->gD);
-    free(s->LU);
-    free(s->lu_ipiv);
-    free(s->res);
+    free_arrays(s);
     s->LU = NULL;
+    s->LUs = NULL;
     s->lu_ipiv = NULL;
+    s->V = s->Z = s->H = s->mwork = NULL;
+    s->fwork = NULL;
     s->lu_n = 0;
-    s->res = malloc(sizeof(double) * (size_t)n);
-    s->gc = malloc(sizeof(double) * (size_t)n);
-    s->gD = malloc(sizeof(double) * (size_t)n);
-    s->K = malloc(sizeof(double) * (size_t)n * (size_t)n);
-    s->b = malloc(sizeof(double) * (size_t)n);
-    s->sol = malloc(sizeof(double) * (size_t)n);
-    s->ipiv = malloc(sizeof(int) * (size_t)n);
-    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->gc || !s->gD || !s->res) {
+    s->lu_kind = ES_LU_NONE;
+    s->k_factored = 0;
+    size_t nn = (size_t)n;
+    s->res = malloc(sizeof(double) * nn);
+    s->gc = malloc(sizeof(double) * nn);
+    s->gD = malloc(sizeof(double) * nn);
+    s->dlist = malloc(sizeof(int) * nn);
+    s->K = malloc(sizeof(double) * nn * nn);
+    s->b = malloc(sizeof(double) * nn);
+    s->sol = malloc(sizeof(double) * nn);
+    s->ipiv = malloc(sizeof(int) * nn);
+    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->gc || !s->gD || !s->res || !s->dlist) {
         s->n_cap = 0;
         return -1;
     }
@@ -146,58 +173,74 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
     s->nu = nu;
     s->m = m;
     s->n = n;
+    s->k_factored = 0;
     double *K = s->K;
 
-    /* ghat . F and ghat . c_k for the rank-one part of the deflated X */
+    /* The rank-one part beta ghat ghat^T of Xd contributes beta ghat[r] g[q]
+     * to every entry (r, q) of the droplet rows, with the one row vector
+     * g = ghat^T (D + L (x) I3 | G_cons), and beta ghat[r] (ghat . F) to b:
+     * gathered once here, so the row loop below only touches X. */
     double gF = 0;
     for (int k = 0; k < nu; k++)
         gF += ghat[k] * F[k];
-    double *gc = s->gc, *gD = s->gD; /* ghat . c_k and (ghat^T D)_col */
-    memset(gc, 0, sizeof(double) * (size_t)n);
-    memset(gD, 0, sizeof(double) * (size_t)n);
+    double *g = s->gD;
+    memset(g, 0, sizeof(double) * (size_t)n);
     for (int k = 0; k < m; k++)
         for (int p = c->start[k]; p < c->start[k + 1]; p++)
-            gc[k] += ghat[c->idx[p]] * c->val[p];
+            g[nu + k] += ghat[c->idx[p]] * c->val[p];
+    /* the vertices with a friction block (the wetted base and the contact
+     * line): D is block diagonal and zero elsewhere */
+    int nd = 0;
     if (D)
-        for (int j = 0; j < nv; j++)
+        for (int j = 0; j < nv; j++) {
+            const double *Dj = D + 9 * j;
+            int nz = 0;
+            for (int q = 0; q < 9; q++)
+                nz |= Dj[q] != 0;
+            if (!nz)
+                continue;
+            s->dlist[nd++] = j;
             for (int bcol = 0; bcol < 3; bcol++) {
                 double acc = 0;
                 for (int a = 0; a < 3; a++)
-                    acc += ghat[3 * j + a] * D[9 * j + 3 * a + bcol];
-                gD[3 * j + bcol] = acc;
+                    acc += ghat[3 * j + a] * Dj[3 * a + bcol];
+                g[3 * j + bcol] += acc;
             }
+        }
+    if (L)
+        for (int k = 0; k < nv; k++)
+            for (int p = L->start[k]; p < L->start[k + 1]; p++) {
+                double w = L->scale * L->val[p];
+                int j = L->col[p];
+                for (int a = 0; a < 3; a++)
+                    g[3 * j + a] += ghat[3 * k + a] * w;
+            }
+    const int *dl = s->dlist;
 
 #pragma omp parallel for schedule(static)
     for (int r = 0; r < nu; r++) {
         const double *Xr = X + (size_t)r * nu;
-        const double *Yr = Y + (size_t)r * nu;
         double *Kr = K + (size_t)r * n;
         double gr = beta * ghat[r];
-        /* (C_d + Y) */
-        memcpy(Kr, Yr, sizeof(double) * (size_t)nu);
+        /* (C_d + Y) + beta ghat[r] g */
+        const double *Yr = Y + (size_t)r * nu;
+        for (int q = 0; q < nu; q++)
+            Kr[q] = Yr[q] + gr * g[q];
         int i = r / 3, a = r % 3;
         for (int bcol = 0; bcol < 3; bcol++)
             Kr[3 * i + bcol] += Cd[9 * i + 3 * a + bcol];
-        /* + Xd D, D block-diagonal over vertices */
-        if (D)
-            for (int j = 0; j < nv; j++) {
-                const double *Dj = D + 9 * j;
-                if (Dj[0] == 0 && Dj[4] == 0 && Dj[8] == 0 && Dj[1] == 0 && Dj[2] == 0 &&
-                    Dj[3] == 0 && Dj[5] == 0 && Dj[6] == 0 && Dj[7] == 0)
-                    continue;
-                for (int bcol = 0; bcol < 3; bcol++) {
-                    double acc = 0;
-                    for (int q = 0; q < 3; q++)
-                        acc += Xr[3 * j + q] * Dj[3 * q + bcol];
-                    Kr[3 * j + bcol] += acc + gr * gD[3 * j + bcol];
-                }
-            }
-        /* + Xd (L (x) I3): column 3j+a gets sum_k Xd[r][3k+a] L_kj */
+        /* + X D over the vertices with friction */
+        for (int t = 0; t < nd; t++) {
+            int j = dl[t];
+            const double *Dj = D + 9 * j, *xj = Xr + 3 * j;
+            double *kj = Kr + 3 * j;
+            for (int bcol = 0; bcol < 3; bcol++)
+                kj[bcol] += xj[0] * Dj[bcol] + xj[1] * Dj[3 + bcol] + xj[2] * Dj[6 + bcol];
+        }
+        /* + X (L (x) I3): column 3j+a gets sum_k X[r][3k+a] L_kj */
         if (L)
             for (int k = 0; k < nv; k++) {
-                double xk[3];
-                for (int q = 0; q < 3; q++)
-                    xk[q] = Xr[3 * k + q] + gr * ghat[3 * k + q];
+                const double *xk = Xr + 3 * k;
                 for (int p = L->start[k]; p < L->start[k + 1]; p++) {
                     double w = L->scale * L->val[p];
                     double *Kj = Kr + 3 * L->col[p];
@@ -206,12 +249,12 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
                     Kj[2] += xk[2] * w;
                 }
             }
-        /* constraint columns Xd c_k */
+        /* constraint columns X c_k (+ the rank-one part) */
         for (int k = 0; k < m; k++) {
             double acc = 0;
             for (int p = c->start[k]; p < c->start[k + 1]; p++)
                 acc += Xr[c->idx[p]] * c->val[p];
-            Kr[nu + k] = acc + gr * gc[k];
+            Kr[nu + k] = acc + gr * g[nu + k];
         }
         /* right-hand side Xd F */
         double acc = 0;
@@ -228,6 +271,7 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
         s->b[nu + k] = c->rate[k];
     }
     s->t_assemble = omp_get_wtime() - t0;
+    s->t_assemble_sum += s->t_assemble;
     return DS_OK;
 }
 
@@ -236,132 +280,326 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
  * |r|_inf <= REFINE_TOL (|K|_inf |x|_inf + |b|_inf), the accuracy of a
  * backward-stable LU of this order (n eps ~ 1e-12 for n ~ 4000). */
 #define REFINE_TOL 1e-12
-#define REFINE_MAX 8
-static int residual_ok(enhanced_system *s, const double *x, double anorm, double *rnorm)
+static int residual_ok(enhanced_system *s, const double *x, double anorm, double bn,
+                       double *rnorm, double *xnorm)
 {
     int n = s->n;
     memcpy(s->res, s->b, sizeof(double) * (size_t)n);
     cblas_dgemv(CblasRowMajor, CblasNoTrans, n, n, -1.0, s->K, n, x, 1, 1.0, s->res, 1);
-    double r = 0, xn = 0, bn = 0;
+    double r = 0, xn = 0;
     for (int k = 0; k < n; k++) {
         r = fmax(r, fabs(s->res[k]));
         xn = fmax(xn, fabs(x[k]));
-        bn = fmax(bn, fabs(s->b[k]));
     }
     *rnorm = r;
+    *xnorm = xn;
     return r <= REFINE_TOL * (anorm * xn + bn);
 }
 
-/* Solve with the kept factors of an earlier K, refined against the current
- * K; 1 if the backward-error test is met within REFINE_MAX corrections. */
-static int solve_reused(enhanced_system *s, double anorm)
+/* v <- M^-1 v with the kept factors M of an earlier K (K^T column-major,
+ * hence trans 'T'); single factors solve in single precision on v scaled
+ * to |v|_inf = 1. */
+static int precondition(enhanced_system *s, double *v)
 {
     int n = s->n;
-    memcpy(s->sol, s->b, sizeof(double) * (size_t)n);
-    if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, s->LU, n, s->lu_ipiv, s->sol, n) != 0)
+    if (s->lu_kind == ES_LU_DOUBLE)
+        return dense_lu_dgetrs('T', n, 1, s->LU, n, s->lu_ipiv, v, n);
+    double vn = 0;
+    for (int k = 0; k < n; k++)
+        vn = fmax(vn, fabs(v[k]));
+    if (vn == 0)
         return 0;
-    double rprev = INFINITY;
-    for (int it = 0; it <= REFINE_MAX; it++) {
-        double r;
-        if (residual_ok(s, s->sol, anorm, &r)) {
-            s->last_iters = it;
+    for (int k = 0; k < n; k++)
+        s->fwork[k] = (float)(v[k] / vn);
+    int info = dense_lu_sgetrs('T', n, 1, s->LUs, n, s->lu_ipiv, s->fwork, n);
+    for (int k = 0; k < n; k++)
+        v[k] = vn * (double)s->fwork[k];
+    return info;
+}
+
+/* Hessenberg column j at H + j (GM_M + 1); Givens cosines, sines and the
+ * rotated right-hand side after the GM_M columns */
+#define H_SIZE ((size_t)(GM_M + 1) * (GM_M + 3))
+
+static int ensure_gmres(enhanced_system *s)
+{
+    if (s->V)
+        return 0;
+    size_t nc = (size_t)s->n_cap;
+    s->V = malloc(sizeof(double) * nc * (GM_M + 1));
+    s->Z = malloc(sizeof(double) * nc * GM_M);
+    s->H = malloc(sizeof(double) * H_SIZE);
+    if (!s->fwork)
+        s->fwork = malloc(sizeof(float) * nc);
+    return s->V && s->Z && s->H && s->fwork ? 0 : -1;
+}
+
+/* One Arnoldi step of column j: w = K z_j orthogonalised against V_0..V_j
+ * (classical Gram-Schmidt twice, as matrix-vector products over V), its
+ * coefficients into h[0..j+1]; returns |w| before normalisation. */
+static double arnoldi(int n, int j, const double *V, double *w, double *h)
+{
+    double h2[GM_M + 1];
+    cblas_dgemv(CblasColMajor, CblasTrans, n, j + 1, 1.0, V, n, w, 1, 0.0, h, 1);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, n, j + 1, -1.0, V, n, h, 1, 1.0, w, 1);
+    cblas_dgemv(CblasColMajor, CblasTrans, n, j + 1, 1.0, V, n, w, 1, 0.0, h2, 1);
+    cblas_dgemv(CblasColMajor, CblasNoTrans, n, j + 1, -1.0, V, n, h2, 1, 1.0, w, 1);
+    for (int q = 0; q <= j; q++)
+        h[q] += h2[q];
+    double hn = cblas_dnrm2(n, w, 1);
+    h[j + 1] = hn;
+    if (hn > 0)
+        cblas_dscal(n, 1.0 / hn, w, 1);
+    return hn;
+}
+
+/* Flexible GMRES(GM_M) on K x = b, right-preconditioned by the kept
+ * factors, from x = 0 into s->sol.  Returns 1 when the true residual
+ * passes the backward-error test, 0 when its time passes `budget` seconds
+ * (the break-even against a fresh factorisation: the caller factors) or
+ * it breaks down.  The Arnoldi residual estimate (2-norm, >= the inf-norm)
+ * is tested against the backward-error bound with |x| of the last
+ * solution, then confirmed with the true residual; a miss restarts from x. */
+static int gmres_solve(enhanced_system *s, double anorm, double bn, double budget, int *iters)
+{
+    int n = s->n;
+    size_t nn = (size_t)n;
+    double t0 = omp_get_wtime();
+    double *x = s->sol, *V = s->V, *Z = s->Z, *H = s->H;
+    double *cs = H + (size_t)(GM_M + 1) * GM_M, *sn = cs + GM_M + 1, *gv = sn + GM_M + 1;
+    *iters = 0;
+    memset(x, 0, sizeof(double) * nn);
+    memcpy(s->res, s->b, sizeof(double) * nn);
+    double rinf = bn, xn = 0;
+    for (;;) {
+        if (*iters > 0 && rinf <= REFINE_TOL * (anorm * xn + bn))
             return 1;
-        }
-        if (!(r < 0.5 * rprev) || it == REFINE_MAX)
-            return 0; /* not contracting: the kept factors are too old */
-        rprev = r;
-        if (LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, s->LU, n, s->lu_ipiv, s->res, n) != 0)
+        if (omp_get_wtime() - t0 > budget)
             return 0;
-        for (int k = 0; k < n; k++)
-            s->sol[k] += s->res[k];
+        double beta = cblas_dnrm2(n, s->res, 1);
+        if (!(beta < INFINITY) || beta == 0)
+            return beta == 0;
+        for (size_t k = 0; k < nn; k++)
+            V[k] = s->res[k] / beta;
+        gv[0] = beta;
+        double target = REFINE_TOL * (anorm * fmax(xn, s->xnorm) + bn);
+        int j = 0;
+        while (j < GM_M) {
+            double *zj = Z + (size_t)j * nn, *w = V + (size_t)(j + 1) * nn;
+            double *h = H + (size_t)j * (GM_M + 1);
+            memcpy(zj, V + (size_t)j * nn, sizeof(double) * nn);
+            if (precondition(s, zj) != 0)
+                return 0;
+            cblas_dgemv(CblasRowMajor, CblasNoTrans, n, n, 1.0, s->K, n, zj, 1, 0.0, w, 1);
+            double hn = arnoldi(n, j, V, w, h);
+            /* Givens rotations: H -> R, gv[j+1] = the residual estimate */
+            for (int q = 0; q < j; q++) {
+                double a = h[q], c = h[q + 1];
+                h[q] = cs[q] * a + sn[q] * c;
+                h[q + 1] = -sn[q] * a + cs[q] * c;
+            }
+            double rr = hypot(h[j], h[j + 1]);
+            cs[j] = rr > 0 ? h[j] / rr : 1;
+            sn[j] = rr > 0 ? h[j + 1] / rr : 0;
+            h[j] = rr;
+            h[j + 1] = 0;
+            gv[j + 1] = -sn[j] * gv[j];
+            gv[j] = cs[j] * gv[j];
+            (*iters)++;
+            j++;
+            if (fabs(gv[j]) <= target || hn == 0 || omp_get_wtime() - t0 > budget)
+                break;
+        }
+        /* y = R^-1 gv, x += Z y */
+        double y[GM_M];
+        for (int q = j - 1; q >= 0; q--) {
+            double acc = gv[q];
+            for (int p = q + 1; p < j; p++)
+                acc -= H[(size_t)p * (GM_M + 1) + q] * y[p];
+            if (H[(size_t)q * (GM_M + 1) + q] == 0)
+                return 0;
+            y[q] = acc / H[(size_t)q * (GM_M + 1) + q];
+        }
+        cblas_dgemv(CblasColMajor, CblasNoTrans, n, j, 1.0, Z, n, y, 1, 1.0, x, 1);
+        residual_ok(s, x, anorm, bn, &rinf, &xn);
+        if (!(rinf < INFINITY))
+            return 0;
     }
-    return 0;
+}
+
+/* A fresh factorisation of K and the solve into s->sol.  The factors are
+ * kept in s->LUs (mixed) or s->LU (reuse: K stays for the residuals of the
+ * next solve), or overwrite K (fresh double solves). */
+static int solve_fresh(enhanced_system *s, double anorm, ds_err *err)
+{
+    int n = s->n;
+    size_t nn = (size_t)n, cap2 = (size_t)s->n_cap * (size_t)s->n_cap;
+    s->lu_n = 0;
+    s->lu_kind = ES_LU_NONE;
+    if (!s->lu_ipiv && !(s->lu_ipiv = malloc(sizeof(int) * (size_t)s->n_cap)))
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory for the factorisation");
+    if (s->lu_mixed) {
+        if (!s->LUs)
+            s->LUs = malloc(sizeof(float) * cap2);
+        if (!s->mwork)
+            s->mwork = malloc(sizeof(double) * dense_lu_mixed_work(s->n_cap));
+        if (!s->LUs || !s->mwork)
+            return DS_FAIL(err, DS_ENUMERIC, "out of memory for the single-precision factors");
+        int it = dense_lu_mixed_solve('T', n, s->K, n, s->LUs, s->lu_ipiv, s->b, s->sol,
+                                      s->mwork, anorm, REFINE_TOL, s->mixed_maxit);
+        s->mixed_solves++;
+        if (it >= 0) {
+            s->mixed_corrections += it;
+            s->last_corrections = it;
+            s->lu_n = n;
+            s->lu_kind = ES_LU_SINGLE;
+            s->lu_anorm = anorm;
+            return DS_OK;
+        }
+        s->mixed_fallbacks++; /* not reached, or singular in single: the double LU */
+        s->last_corrections = it;
+    }
+    double *Fm = s->K;
+    if (s->reuse) {
+        if (!s->LU && !(s->LU = malloc(sizeof(double) * cap2)))
+            return DS_FAIL(err, DS_ENUMERIC, "out of memory for the kept factorisation");
+        memcpy(s->LU, s->K, sizeof(double) * nn * nn);
+        Fm = s->LU;
+    }
+    int info = dense_lu_dgetrf(n, Fm, n, s->lu_ipiv);
+    if (info > 0) {
+        s->rcond = 0;
+        return DS_FAIL(err, DS_ENUMERIC, "enhanced system is singular (LU pivot %d of %d)", info,
+                       n);
+    }
+    if (info < 0)
+        return DS_FAIL(err, DS_ENUMERIC, "dense LU argument %d invalid", -info);
+    s->lu_anorm = anorm;
+    if (Fm == s->K) {
+        s->k_factored = 1;
+    } else {
+        s->lu_n = n;
+        s->lu_kind = ES_LU_DOUBLE;
+    }
+    memcpy(s->sol, s->b, sizeof(double) * nn);
+    info = dense_lu_dgetrs('T', n, 1, Fm, n, s->lu_ipiv, s->sol, n);
+    if (info != 0)
+        return DS_FAIL(err, DS_ENUMERIC, "LU solve failed (%d)", info);
+    return DS_OK;
+}
+
+double enhanced_system_rcond(enhanced_system *s)
+{
+    int n = s->n;
+    double rc = NAN;
+    if (n <= 0 || !s->K)
+        return s->rcond = rc;
+    if (s->lu_kind == ES_LU_DOUBLE && s->lu_n == n) {
+        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, s->LU, n, s->lu_anorm, &rc);
+        return s->rcond = rc;
+    }
+    if (s->lu_kind == ES_LU_SINGLE && s->lu_n == n) {
+        float rcs = NAN;
+        LAPACKE_sgecon(LAPACK_COL_MAJOR, '1', n, s->LUs, n, (float)s->lu_anorm, &rcs);
+        return s->rcond = rcs;
+    }
+    if (s->k_factored) {
+        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, s->K, n, s->lu_anorm, &rc);
+        return s->rcond = rc;
+    }
+    /* no factors of this K: factor a copy, once */
+    size_t nn = (size_t)n;
+    double *A = malloc(sizeof(double) * nn * nn);
+    int *ip = malloc(sizeof(int) * nn);
+    if (A && ip) {
+        memcpy(A, s->K, sizeof(double) * nn * nn);
+        double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', n, n, A, n);
+        int info = dense_lu_dgetrf(n, A, n, ip);
+        if (info > 0)
+            rc = 0;
+        else if (info == 0)
+            LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, A, n, anorm, &rc);
+    }
+    free(A);
+    free(ip);
+    return s->rcond = rc;
 }
 
 int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err *err)
 {
     double t0 = omp_get_wtime();
     int n = s->n;
+    if (s->k_factored)
+        return DS_FAIL(err, DS_ENUMERIC, "enhanced system solved twice without assembly");
     /* inf-norm of K = 1-norm of the column-major view K^T that LAPACK factors */
-    double anorm = 0;
+    double anorm = 0, bn = 0;
     for (int r = 0; r < n; r++) {
         double rs = 0;
         const double *Kr = s->K + (size_t)r * n;
         for (int q = 0; q < n; q++)
             rs += fabs(Kr[q]);
-        if (!(rs < INFINITY))
+        if (!(rs < INFINITY) || !isfinite(s->b[r]))
             return DS_FAIL(err, DS_ENUMERIC,
                            "enhanced system row %d is not finite (positions blew up?)", r);
-        if (rs > anorm)
-            anorm = rs;
+        anorm = fmax(anorm, rs);
+        bn = fmax(bn, fabs(s->b[r]));
     }
     s->last_fresh = 0;
-    /* When even the factors of the previous solve fail, K changes too much
-     * from one step to the next for reuse to pay (a sheet tilting the base
-     * normals under the stiff slip Q): wait 1, 2, 4, ... 64 solves before
-     * trying again.  Older factors failing just get refreshed. */
-    int try_reuse = s->reuse && s->lu_n == n && s->reuse_wait == 0;
-    if (s->reuse_wait > 0)
-        s->reuse_wait--;
-    int reused = try_reuse && solve_reused(s, anorm);
+    s->last_iters = 0;
+    /* Reuse the kept factors unless the cost model says a fresh
+     * factorisation pays: the renewal rule -- refactor when the last
+     * reusing solve cost more than the mean cost per solve since the
+     * factorisation (reusing solves grow dearer as K drifts away from the
+     * factored matrix; a fresh one resets the cycle). */
+    int try_reuse = s->reuse && s->lu_n == n && s->lu_kind != ES_LU_NONE &&
+                    !(s->cycle_solves > 1 && s->cost_last_reuse * s->cycle_solves > s->cost_cycle);
+    int reused = 0;
     if (try_reuse) {
-        if (reused)
-            s->reuse_backoff = 0;
-        else if (s->lu_age == 0)
-            s->reuse_backoff = s->reuse_backoff ? 2 * s->reuse_backoff : 1;
-        if (s->reuse_backoff > 64)
-            s->reuse_backoff = 64;
-        s->reuse_wait = reused ? 0 : (s->lu_age == 0 ? s->reuse_backoff : 0);
-    }
-    s->lu_age++;
-    if (!reused) {
-        /* Row-major K seen column-major is K^T: factor it and solve with
-         * trans='T', so no transposed copy is made.  With reuse the factors
-         * go to s->LU and K stays for the residuals. */
-        double *F = s->K;
-        int *piv = s->ipiv;
-        /* keep the factors only when the next solve may try them: while
-         * backing off, factor K in place and skip the copy */
-        if (s->reuse && s->reuse_wait == 0) {
-            if (!s->LU) {
-                s->LU = malloc(sizeof(double) * (size_t)s->n_cap * (size_t)s->n_cap);
-                s->lu_ipiv = malloc(sizeof(int) * (size_t)s->n_cap);
-                if (!s->LU || !s->lu_ipiv)
-                    return DS_FAIL(err, DS_ENUMERIC, "out of memory for the kept factorisation");
-            }
-            memcpy(s->LU, s->K, sizeof(double) * (size_t)n * (size_t)n);
-            F = s->LU;
-            piv = s->lu_ipiv;
-            s->lu_n = 0;
+        if (ensure_gmres(s))
+            return DS_FAIL(err, DS_ENUMERIC, "out of memory for GMRES");
+        int it = 0;
+        reused = gmres_solve(s, anorm, bn, s->cost_fresh, &it);
+        s->last_iters = it;
+        s->gmres_iters += it;
+        if (reused) {
+            if (it > s->gmres_iters_max)
+                s->gmres_iters_max = it;
+            double c = omp_get_wtime() - t0;
+            s->cost_last_reuse = c;
+            s->cost_cycle += c;
+            s->cycle_solves++;
+            s->n_reused++;
+        } else {
+            s->gmres_abandoned++;
         }
-        lapack_int info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, n, n, F, n, piv);
-        if (info > 0)
-            return DS_FAIL(err, DS_ENUMERIC, "enhanced system is singular (dgetrf pivot %d of %d)",
-                           (int)info, n);
-        if (info < 0)
-            return DS_FAIL(err, DS_ENUMERIC, "dgetrf argument %d invalid", (int)-info);
-        double rcond = 0;
-        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, F, n, anorm, &rcond);
-        s->rcond = rcond;
-        memcpy(s->sol, s->b, sizeof(double) * (size_t)n);
-        info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, F, n, piv, s->sol, n);
-        if (info != 0)
-            return DS_FAIL(err, DS_ENUMERIC, "dgetrs failed (%d)", (int)info);
-        s->lu_n = F == s->LU ? n : 0;
-        s->lu_age = 0;
-        s->last_fresh = 1;
-        s->last_iters = 0;
-        s->n_fresh++;
-    } else {
-        s->n_reused++;
     }
-    for (int k = 0; k < n; k++)
+    if (!reused) {
+        double t1 = omp_get_wtime();
+        DS_TRY(solve_fresh(s, anorm, err));
+        s->cost_fresh = omp_get_wtime() - t1;
+        s->cost_cycle = s->cost_fresh;
+        s->cycle_solves = 1;
+        s->cost_last_reuse = 0;
+        s->last_fresh = 1;
+        s->n_fresh++;
+    }
+    double xn = 0;
+    for (int k = 0; k < n; k++) {
         if (!isfinite(s->sol[k]))
             return DS_FAIL(err, DS_ENUMERIC, "enhanced system solution is not finite (rcond %.3g)",
-                           s->rcond);
+                           enhanced_system_rcond(s));
+        xn = fmax(xn, fabs(s->sol[k]));
+    }
+    s->xnorm = xn;
     memcpy(u, s->sol, sizeof(double) * (size_t)s->nu);
     if (lambda && s->m)
         memcpy(lambda, s->sol + s->nu, sizeof(double) * (size_t)s->m);
     s->t_factor = omp_get_wtime() - t0;
+    s->t_solve_sum += s->t_factor;
+    s->n_solves++;
+    if (s->trace)
+        fprintf(stderr, "enhanced solve %ld: n %d %s, GMRES iterations %d, corrections %d, %.4f s\n",
+                s->n_solves, n, reused ? "reused" : "fresh", s->last_iters,
+                reused ? 0 : s->last_corrections, s->t_factor);
     return DS_OK;
 }
