@@ -71,6 +71,7 @@ typedef struct enhanced_system {
     int mixed_maxit;  /* corrections allowed to the mixed refinement (default 10;
                        * environment DROPSHEET_MIXED_MAXIT overrides, 0 forces
                        * the fallback: a test hook) */
+    int x0_prev;      /* GMRES starts from the last solution (DROPSHEET_GMRES_X0=0: from 0) */
     int trace;        /* environment DROPSHEET_SOLVER_TRACE=1: one line per solve on stderr */
     int k_factored;   /* K holds its own double factors (fresh mode, in place) */
     double *LU;       /* n_cap^2: double factors of the last factored K (column-major K^T) */
@@ -91,9 +92,13 @@ typedef struct enhanced_system {
     int gmres_iters_max;
     long gmres_abandoned; /* GMRES runs stopped at the break-even (then factored) */
     long mixed_solves, mixed_corrections, mixed_fallbacks;
-    /* cost model: seconds of the last fresh solve, of the current cycle
-     * (fresh solve + reusing solves since) and of the last reusing solve */
-    double cost_fresh, cost_cycle, cost_last_reuse;
+    /* cost model (enhanced_system_solve): least measured seconds of a fresh
+     * solve and of a GMRES iteration at order cost_n; the current cycle
+     * (a fresh solve and the reusing solves since): its cost and solves, the
+     * costs of its last two reusing solves; the first reusing solve's cost */
+    int cost_n;
+    double t_fresh, t_iter;
+    double cost_cycle, cost_last, cost_prev, cost_first;
     int cycle_solves;
 } enhanced_system;
 

@@ -79,6 +79,8 @@ void enhanced_system_init(enhanced_system *s)
     const char *e = getenv("DROPSHEET_MIXED_MAXIT");
     if (e && *e)
         s->mixed_maxit = atoi(e);
+    e = getenv("DROPSHEET_GMRES_X0");
+    s->x0_prev = !(e && *e == '0');
     e = getenv("DROPSHEET_SOLVER_TRACE");
     s->trace = e && *e && *e != '0';
     s->rcond = NAN;
@@ -356,11 +358,12 @@ static double arnoldi(int n, int j, const double *V, double *w, double *h)
 /* Flexible GMRES(GM_M) on K x = b, right-preconditioned by the kept
  * factors, from x = 0 into s->sol.  Returns 1 when the true residual
  * passes the backward-error test, 0 when its time passes `budget` seconds
- * (the break-even against a fresh factorisation: the caller factors) or
- * it breaks down.  The Arnoldi residual estimate (2-norm, >= the inf-norm)
+ * or its iterations pass maxit (the break-even against a fresh
+ * factorisation: the caller factors), or it breaks down.  The Arnoldi residual estimate (2-norm, >= the inf-norm)
  * is tested against the backward-error bound with |x| of the last
  * solution, then confirmed with the true residual; a miss restarts from x. */
-static int gmres_solve(enhanced_system *s, double anorm, double bn, double budget, int *iters)
+static int gmres_solve(enhanced_system *s, double anorm, double bn, double budget, int maxit,
+                       int *iters)
 {
     int n = s->n;
     size_t nn = (size_t)n;
@@ -368,13 +371,18 @@ static int gmres_solve(enhanced_system *s, double anorm, double bn, double budge
     double *x = s->sol, *V = s->V, *Z = s->Z, *H = s->H;
     double *cs = H + (size_t)(GM_M + 1) * GM_M, *sn = cs + GM_M + 1, *gv = sn + GM_M + 1;
     *iters = 0;
-    memset(x, 0, sizeof(double) * nn);
-    memcpy(s->res, s->b, sizeof(double) * nn);
     double rinf = bn, xn = 0;
+    if (s->x0_prev && s->xnorm > 0) {
+        /* from the last solution (s->sol still holds it) */
+        residual_ok(s, x, anorm, bn, &rinf, &xn);
+    } else {
+        memset(x, 0, sizeof(double) * nn);
+        memcpy(s->res, s->b, sizeof(double) * nn);
+    }
     for (;;) {
         if (*iters > 0 && rinf <= REFINE_TOL * (anorm * xn + bn))
             return 1;
-        if (omp_get_wtime() - t0 > budget)
+        if (*iters >= maxit || omp_get_wtime() - t0 > budget)
             return 0;
         double beta = cblas_dnrm2(n, s->res, 1);
         if (!(beta < INFINITY) || beta == 0)
@@ -407,7 +415,8 @@ static int gmres_solve(enhanced_system *s, double anorm, double bn, double budge
             gv[j] = cs[j] * gv[j];
             (*iters)++;
             j++;
-            if (fabs(gv[j]) <= target || hn == 0 || omp_get_wtime() - t0 > budget)
+            if (fabs(gv[j]) <= target || hn == 0 || *iters >= maxit ||
+                omp_get_wtime() - t0 > budget)
                 break;
         }
         /* y = R^-1 gv, x += Z y */
@@ -546,26 +555,51 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     }
     s->last_fresh = 0;
     s->last_iters = 0;
-    /* Reuse the kept factors unless the cost model says a fresh
-     * factorisation pays: the renewal rule -- refactor when the last
-     * reusing solve cost more than the mean cost per solve since the
-     * factorisation (reusing solves grow dearer as K drifts away from the
-     * factored matrix; a fresh one resets the cycle). */
-    int try_reuse = s->reuse && s->lu_n == n && s->lu_kind != ES_LU_NONE &&
-                    !(s->cycle_solves > 1 && s->cost_last_reuse * s->cycle_solves > s->cost_cycle);
+    if (s->cost_n != n) { /* the cost model's measurements hold for one order */
+        s->cost_n = n;
+        s->t_fresh = s->t_iter = INFINITY;
+        s->cost_first = 0;
+    }
+    /* The cost model (docs/model.md): costs in seconds, a fresh solve t_fresh
+     * and a reusing one (iterations + 1) t_iter, both the least measured at
+     * this order (robust against a loaded machine).  A cycle is a fresh
+     * solve and the reusing solves after it; its mean cost per solve falls
+     * while the next solve costs less than that mean, so reuse while the
+     * predicted next cost (the last, extrapolated linearly; after a fresh
+     * solve the first reusing solve of the last cycle, decaying while
+     * skipped) is below the mean, else factor (the renewal rule).  GMRES
+     * stops at t_fresh / t_iter iterations: beyond them it costs more than
+     * a fresh factorisation. */
+    int try_reuse = s->reuse && s->lu_n == n && s->lu_kind != ES_LU_NONE;
+    if (try_reuse) {
+        double pred = s->cycle_solves == 1 ? s->cost_first
+                                           : s->cost_last + fmax(0, s->cost_last - s->cost_prev);
+        if (pred * s->cycle_solves >= s->cost_cycle) {
+            try_reuse = 0;
+            if (s->cycle_solves == 1)
+                s->cost_first *= 0.7; /* try again some solves later */
+        }
+    }
     int reused = 0;
     if (try_reuse) {
         if (ensure_gmres(s))
             return DS_FAIL(err, DS_ENUMERIC, "out of memory for GMRES");
-        int it = 0;
-        reused = gmres_solve(s, anorm, bn, s->cost_fresh, &it);
+        int it = 0, maxit = s->t_iter < INFINITY ? (int)(s->t_fresh / s->t_iter) - 1 : 1 << 30;
+        /* the time budget only until an iteration has been timed */
+        reused = gmres_solve(s, anorm, bn, s->t_iter < INFINITY ? INFINITY : s->t_fresh, maxit, &it);
+        double el = omp_get_wtime() - t0;
         s->last_iters = it;
         s->gmres_iters += it;
+        if (it > 0)
+            s->t_iter = fmin(s->t_iter, el / (it + 1));
+        double c = (it + 1) * s->t_iter;
+        if (s->cycle_solves == 1)
+            s->cost_first = c;
         if (reused) {
             if (it > s->gmres_iters_max)
                 s->gmres_iters_max = it;
-            double c = omp_get_wtime() - t0;
-            s->cost_last_reuse = c;
+            s->cost_prev = s->cycle_solves == 1 ? c : s->cost_last;
+            s->cost_last = c;
             s->cost_cycle += c;
             s->cycle_solves++;
             s->n_reused++;
@@ -576,10 +610,9 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     if (!reused) {
         double t1 = omp_get_wtime();
         DS_TRY(solve_fresh(s, anorm, err));
-        s->cost_fresh = omp_get_wtime() - t1;
-        s->cost_cycle = s->cost_fresh;
+        s->t_fresh = fmin(s->t_fresh, omp_get_wtime() - t1);
+        s->cost_cycle = s->t_fresh;
         s->cycle_solves = 1;
-        s->cost_last_reuse = 0;
         s->last_fresh = 1;
         s->n_fresh++;
     }
@@ -598,8 +631,10 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     s->t_solve_sum += s->t_factor;
     s->n_solves++;
     if (s->trace)
-        fprintf(stderr, "enhanced solve %ld: n %d %s, GMRES iterations %d, corrections %d, %.4f s\n",
+        fprintf(stderr,
+                "enhanced solve %ld: n %d %s, GMRES iterations %d, corrections %d, %.4f s "
+                "(fresh %.4f s, iteration %.5f s)\n",
                 s->n_solves, n, reused ? "reused" : "fresh", s->last_iters,
-                reused ? 0 : s->last_corrections, s->t_factor);
+                reused ? 0 : s->last_corrections, s->t_factor, s->t_fresh, s->t_iter);
     return DS_OK;
 }
