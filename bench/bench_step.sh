@@ -1,8 +1,9 @@
 #!/bin/sh
 # Time per step of the enhanced-system dynamics (issue: droplet on a rigid
 # substrate): hyperfine over whole `dropsheet bench` runs, and the breakdown
-# (assembly, factorisation, rest, bare dgetrf of the same order) that each
-# run prints as JSON.  Results in results/bench/step_<protocol>_<mesh>_<T>t.json.
+# (assembly, factorisation, rest; dgetrf, own LU, mixed solve of the step's
+# own K and dgemm at its order, timed in the same process) that each run
+# prints as JSON.  Results in results/bench/step_<protocol>_<mesh>_<T>t.json.
 set -eu
 bin=${DROPSHEET:-./bin/dropsheet}
 out=results/bench

@@ -19,15 +19,25 @@ num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
   echo
   echo "## Time per step (dropsheet bench), seconds"
   echo
-  echo "| protocol | mesh | threads | dense n | per step | assembly | sheet | factor+solve | rest | bare dgetrf | step / dgetrf |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "Per step: breakdown of the step (assembly = Stokes X, Y; K build = the enhanced system's"
+  echo "K and b, part of rest; factor+solve = enhanced_system_solve).  Timed in the same process"
+  echo "on copies of the last step's own K (best of 3): LAPACKE dgetrf, the own LU, the mixed"
+  echo "path to double accuracy, dgemm at the same order.  Reuse: solves that reused kept"
+  echo "factors (GMRES), of all solves, and GMRES iterations per reusing solve."
+  echo
+  echo "| protocol | mesh | threads | dense n | per step | assembly | sheet | factor+solve | rest | K build | dgetrf of K | own LU | mixed | dgemm GF/s | step / dgetrf | reuse | GMRES it. |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for f in "$out"/step_*.json; do
     [ -f "$f" ] || continue
     ts=$(num time_per_step_s "$f"); dg=$(num dgetrf_s "$f")
-    printf "| %s | %s | %s | %s | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.2f |\n" \
+    nf=$(num factorisations_fresh "$f"); nr=$(num solves_reusing_factors "$f"); gi=$(num gmres_iterations "$f")
+    printf "| %s | %s | %s | %s | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.0f | %.2f | %s/%s | %s |\n" \
       "$(sed -n 's/.*"protocol": *"\([^"]*\)".*/\1/p' "$f")" "$(sed -n 's/.*"mesh": *"\([^"]*\)".*/\1/p' "$f")" \
       "$(num threads "$f")" "$(num dense_n "$f")" "$ts" "$(num assembly_s "$f")" "$(num sheet_s "$f")" \
-      "$(num factor_s "$f")" "$(num other_s "$f")" "$dg" "$(awk -v a=$ts -v b=$dg 'BEGIN{print a/b}')"
+      "$(num factor_s "$f")" "$(num other_s "$f")" "$(num system_assembly_s "$f")" "$dg" \
+      "$(num lu_s "$f")" "$(num lu_mixed_s "$f")" "$(num dgemm_gflops "$f")" \
+      "$(awk -v a="$ts" -v b="$dg" 'BEGIN{ if (b > 0) print a / b; else print 0 }')" "$nr" "$((nf + nr))" \
+      "$(awk -v a="$gi" -v b="$nr" 'BEGIN{ if (b > 0) printf "%.1f", a / b; else printf "0" }')"
   done
   if [ -f "$out/make_run_default.json" ]; then
     echo

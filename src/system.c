@@ -633,8 +633,9 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     if (s->trace)
         fprintf(stderr,
                 "enhanced solve %ld: n %d %s, GMRES iterations %d, corrections %d, %.4f s "
-                "(fresh %.4f s, iteration %.5f s)\n",
+                "(fresh %.4f s, iteration %.5f s); K build %.5f s\n",
                 s->n_solves, n, reused ? "reused" : "fresh", s->last_iters,
-                reused ? 0 : s->last_corrections, s->t_factor, s->t_fresh, s->t_iter);
+                reused ? 0 : s->last_corrections, s->t_factor, s->t_fresh, s->t_iter,
+                s->t_assemble);
     return DS_OK;
 }
