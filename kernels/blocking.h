@@ -13,4 +13,14 @@
  * straight into 96 rows 29 KB apart was TLB-bound. */
 #define STOKES_CELL_BLOCK 16
 
+/* Dense LU (kernels/dense_lu.c): panel width, i.e. the inner dimension of
+ * the trailing update's GEMMs (OpenBLAS's single-thread DGEMM is at full
+ * rate from k ~ 128 on); DENSE_LU_COLS columns per task of the trailing
+ * update (a GEMM of (m x NB) x (NB x COLS): the packed L block is reused over
+ * COLS columns); the recursive panel factorisation stops at DENSE_LU_LEAF
+ * columns, factored by a vectorised unblocked kernel (leaf in L2). */
+#define DENSE_LU_NB 192
+#define DENSE_LU_COLS 384
+#define DENSE_LU_LEAF 8
+
 #endif

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "bench_lu.h"
 #include "common.h"
 #include "params.h"
 #include "protocol.h"
@@ -30,6 +31,7 @@ static void print_help(FILE *fp)
         "                [--sheet implicit|static] [--factor reuse|fresh]\n"
         "                [--out DIR] [--threads N] [--quiet]\n"
         "  dropsheet bench --mesh coarse|fine --steps N [--protocol P] [--threads N]\n"
+        "  dropsheet bench-lu --n N [--threads T] [--matrix random|enhanced] [--mesh M] [--reps R]\n"
         "  dropsheet --help | --version\n"
         "\n"
         "Lengths in units of the contact radius R0, times in units of tau0 (see docs/model.md).\n"
@@ -124,6 +126,8 @@ static int print_info(int command, ds_err *err)
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && strcmp(argv[1], "bench-lu") == 0)
+        return bench_lu_main(argc, argv);
     ds_params p;
     ds_err err;
     memset(&err, 0, sizeof err);

@@ -1,0 +1,223 @@
+/* dense_lu_tmpl.h -- the body of the tuned LU, included once per precision
+ * by kernels/dense_lu.c with
+ *   LU_T      element type (double, float)
+ *   LU_S(f)   f with a precision suffix (f##_d, f##_s)
+ *   LU_GEMM, LU_TRSM, LU_TRSV   the cblas routines of that precision
+ *   LU_SFMIN  the smallest number whose reciprocal does not overflow
+ * Pivot indices inside are 0-based; the public wrappers convert.
+ * No include guard: it is meant to be included twice. */
+
+/* Row interchanges k1..k2-1 of piv (row k <-> row piv[k], rows counted from
+ * A), applied to the columns [c0, c1).  Column by column, so a column is read
+ * once for the whole block of interchanges (LAPACK's dlaswp goes swap by swap
+ * across all columns). */
+static void LU_S(swap_rows)(LU_T *A, int lda, int c0, int c1, int k1, int k2, const int *piv)
+{
+    for (int j = c0; j < c1; j++) {
+        LU_T *a = A + (size_t)j * lda;
+        for (int k = k1; k < k2; k++) {
+            int p = piv[k];
+            if (p != k) {
+                LU_T t = a[k];
+                a[k] = a[p];
+                a[p] = t;
+            }
+        }
+    }
+}
+
+/* The same interchanges in reverse order (the inverse permutation). */
+static void LU_S(swap_rows_back)(LU_T *A, int lda, int c0, int c1, int k1, int k2,
+                                 const int *piv)
+{
+    for (int j = c0; j < c1; j++) {
+        LU_T *a = A + (size_t)j * lda;
+        for (int k = k2 - 1; k >= k1; k--) {
+            int p = piv[k];
+            if (p != k) {
+                LU_T t = a[k];
+                a[k] = a[p];
+                a[p] = t;
+            }
+        }
+    }
+}
+
+/* Largest |a[i]|, i < m, and the first index reaching it (LAPACK's i?amax
+ * rule).  The maximum is a vectorised reduction, the index a short scan. */
+static int LU_S(iamax)(int m, const LU_T *a, LU_T *amax)
+{
+    LU_T v = 0;
+    for (int i = 0; i < m; i++) {
+        LU_T t = a[i] < 0 ? -a[i] : a[i];
+        v = t > v ? t : v;
+    }
+    *amax = v;
+    for (int i = 0; i < m; i++)
+        if (a[i] == v || a[i] == -v)
+            return i;
+    return 0;
+}
+
+/* Unblocked right-looking LU of an m x n leaf (m >= n, n <= DENSE_LU_LEAF):
+ * the leaf stays in L2 while its n columns are swept.  A zero pivot column
+ * is left as it is (its sub-column is zero) and recorded in *info as the
+ * 1-based column base + j + 1 (first one only). */
+static void LU_S(leaf)(int m, int n, LU_T *A, int lda, int *piv, int *info, int base)
+{
+    for (int j = 0; j < n; j++) {
+        LU_T *a = A + (size_t)j * lda;
+        LU_T amax;
+        int p = j + LU_S(iamax)(m - j, a + j, &amax);
+        piv[j] = p;
+        if (amax == 0) {
+            if (*info == 0)
+                *info = base + j + 1;
+            continue;
+        }
+        if (p != j)
+            for (int c = 0; c < n; c++) {
+                LU_T *ac = A + (size_t)c * lda;
+                LU_T t = ac[j];
+                ac[j] = ac[p];
+                ac[p] = t;
+            }
+        LU_T d = a[j];
+        if ((d < 0 ? -d : d) >= LU_SFMIN) {
+            LU_T r = 1 / d;
+            for (int i = j + 1; i < m; i++)
+                a[i] *= r;
+        } else {
+            for (int i = j + 1; i < m; i++)
+                a[i] /= d;
+        }
+        for (int c = j + 1; c < n; c++) {
+            LU_T *ac = A + (size_t)c * lda;
+            LU_T u = ac[j];
+            for (int i = j + 1; i < m; i++)
+                ac[i] -= a[i] * u;
+        }
+    }
+}
+
+/* Recursive LU of an m x n panel, m >= n (Toledo 1997): factor the left
+ * half, update the right half by TRSM + GEMM, factor it, and swap the left
+ * half's rows by the right half's pivots.  Pivots relative to A's top row. */
+static void LU_S(panel)(int m, int n, LU_T *A, int lda, int *piv, int *info, int base)
+{
+    if (n <= DENSE_LU_LEAF) {
+        LU_S(leaf)(m, n, A, lda, piv, info, base);
+        return;
+    }
+    int n1 = n / 2 >= DENSE_LU_LEAF ? (n / 2) / DENSE_LU_LEAF * DENSE_LU_LEAF : n / 2;
+    int n2 = n - n1;
+    LU_T *A12 = A + (size_t)n1 * lda, *A21 = A + n1, *A22 = A12 + n1;
+    LU_S(panel)(m, n1, A, lda, piv, info, base);
+    LU_S(swap_rows)(A, lda, n1, n, 0, n1, piv);
+    LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, n1, n2, 1, A, lda,
+            A12, lda);
+    LU_GEMM(CblasColMajor, CblasNoTrans, CblasNoTrans, m - n1, n2, n1, -1, A21, lda, A12, lda, 1,
+            A22, lda);
+    LU_S(panel)(m - n1, n2, A22, lda, piv + n1, info, base + n1);
+    for (int k = n1; k < n; k++)
+        piv[k] += n1;
+    LU_S(swap_rows)(A, lda, 0, n1, n1, n, piv);
+}
+
+/* Trailing update of the columns [c0, c1) by the factored panel at column
+ * k0 (width kb): apply its interchanges, U12 = L11^-1 A12, A22 -= L21 U12. */
+static void LU_S(update)(int n, LU_T *A, int lda, const int *piv, int k0, int kb, int c0,
+                         int c1)
+{
+    LIKWID_MARKER_START("dense_lu_update");
+    int r1 = k0 + kb, w = c1 - c0;
+    LU_S(swap_rows)(A, lda, c0, c1, k0, r1, piv);
+    LU_T *L11 = A + k0 + (size_t)k0 * lda, *U12 = A + k0 + (size_t)c0 * lda;
+    LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, kb, w, 1, L11, lda,
+            U12, lda);
+    if (n > r1)
+        LU_GEMM(CblasColMajor, CblasNoTrans, CblasNoTrans, n - r1, w, kb, -1, L11 + kb, lda, U12,
+                lda, 1, A + r1 + (size_t)c0 * lda, lda);
+    LIKWID_MARKER_STOP("dense_lu_update");
+}
+
+/* Factor the panel of columns [k0, k0 + kb), rows k0..n-1; pivots absolute. */
+static void LU_S(factor_panel)(int n, LU_T *A, int lda, int *piv, int k0, int kb, int *info)
+{
+    LIKWID_MARKER_START("dense_lu_panel");
+    LU_S(panel)(n - k0, kb, A + k0 + (size_t)k0 * lda, lda, piv + k0, info, k0);
+    for (int k = k0; k < k0 + kb; k++)
+        piv[k] += k0;
+    LIKWID_MARKER_STOP("dense_lu_panel");
+}
+
+/* Blocked right-looking LU with look-ahead depth one.  Step k: thread 0
+ * updates the next panel's columns and factors that panel while all threads
+ * (thread 0 once it is done) share the rest of the trailing update in fixed
+ * blocks of DENSE_LU_COLS columns.  Each OpenBLAS call runs on one thread
+ * (it does inside an active parallel region), so the panel factorisation
+ * overlaps the update instead of serialising the machine.  The blocks do not
+ * depend on the thread count, so neither do the factors. */
+static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
+{
+    const int nb = DENSE_LU_NB, cw = DENSE_LU_COLS;
+    int np = (n + nb - 1) / nb;
+    int info = 0;
+#pragma omp parallel num_threads(omp_get_max_threads()) default(none) \
+    shared(n, A, lda, piv, info, np, nb, cw)
+    {
+        int tid = omp_get_thread_num();
+        if (tid == 0)
+            LU_S(factor_panel)(n, A, lda, piv, 0, n < nb ? n : nb, &info);
+#pragma omp barrier
+        for (int k = 0; k < np; k++) {
+            int k0 = k * nb, kb = n - k0 < nb ? n - k0 : nb, r1 = k0 + kb;
+            int nxt = n - r1 < nb ? n - r1 : nb;
+            if (tid == 0 && nxt > 0) {
+                LU_S(update)(n, A, lda, piv, k0, kb, r1, r1 + nxt);
+                LU_S(factor_panel)(n, A, lda, piv, r1, nxt, &info);
+            }
+            int rest = r1 + nxt, nchunk = (n - rest + cw - 1) / cw;
+#pragma omp for schedule(dynamic, 1)
+            for (int c = 0; c < nchunk; c++) {
+                int c0 = rest + c * cw, c1 = c0 + cw < n ? c0 + cw : n;
+                LU_S(update)(n, A, lda, piv, k0, kb, c0, c1);
+            }
+        }
+        /* the interchanges of later panels, applied to the finished L columns */
+#pragma omp for schedule(dynamic, 1)
+        for (int k = 0; k < np - 1; k++)
+            LU_S(swap_rows)(A, lda, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv);
+    }
+    return info;
+}
+
+/* op(A) X = B with the factors: 'N' P^T L U, 'T' U^T L^T P.  One right-hand
+ * side goes through TRSV (OpenBLAS's TRSM of one column is slower). */
+static void LU_S(getrs)(int trans, int n, int nrhs, const LU_T *LU, int lda, const int *piv,
+                        LU_T *B, int ldb)
+{
+    if (!trans) {
+        LU_S(swap_rows)(B, ldb, 0, nrhs, 0, n, piv);
+        if (nrhs == 1) {
+            LU_TRSV(CblasColMajor, CblasLower, CblasNoTrans, CblasUnit, n, LU, lda, B, 1);
+            LU_TRSV(CblasColMajor, CblasUpper, CblasNoTrans, CblasNonUnit, n, LU, lda, B, 1);
+        } else {
+            LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, n, nrhs, 1,
+                    LU, lda, B, ldb);
+            LU_TRSM(CblasColMajor, CblasLeft, CblasUpper, CblasNoTrans, CblasNonUnit, n, nrhs,
+                    1, LU, lda, B, ldb);
+        }
+    } else {
+        if (nrhs == 1) {
+            LU_TRSV(CblasColMajor, CblasUpper, CblasTrans, CblasNonUnit, n, LU, lda, B, 1);
+            LU_TRSV(CblasColMajor, CblasLower, CblasTrans, CblasUnit, n, LU, lda, B, 1);
+        } else {
+            LU_TRSM(CblasColMajor, CblasLeft, CblasUpper, CblasTrans, CblasNonUnit, n, nrhs, 1,
+                    LU, lda, B, ldb);
+            LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasTrans, CblasUnit, n, nrhs, 1, LU,
+                    lda, B, ldb);
+        }
+        LU_S(swap_rows_back)(B, ldb, 0, nrhs, 0, n, piv);
+    }
+}
