@@ -13,14 +13,20 @@
  * straight into 96 rows 29 KB apart was TLB-bound. */
 #define STOKES_CELL_BLOCK 16
 
-/* Dense LU (kernels/dense_lu.c): panel width, i.e. the inner dimension of
- * the trailing update's GEMMs (OpenBLAS's single-thread DGEMM is at full
- * rate from k ~ 128 on); DENSE_LU_COLS columns per task of the trailing
- * update (a GEMM of (m x NB) x (NB x COLS): the packed L block is reused over
- * COLS columns); the recursive panel factorisation stops at DENSE_LU_LEAF
- * columns, factored by a vectorised unblocked kernel (leaf in L2). */
-#define DENSE_LU_NB 192
-#define DENSE_LU_COLS 384
+/* Dense LU (kernels/dense_lu.c).  DENSE_LU_NB: panel width = the inner
+ * dimension k of the trailing update's GEMMs (OpenBLAS's one-thread DGEMM:
+ * 68 GFLOP/s at k = 128, 72 at k = 256 on m = 4092); DENSE_LU_COLS: columns
+ * per task of the trailing update, a GEMM (m x NB)(NB x COLS).  The GEMM rate
+ * hardly depends on COLS from 128 to 2048 (68-73 GFLOP/s, measured on a
+ * loaded machine), so the tasks are kept small for the balance at the end of
+ * each step.  The recursive panel stops at DENSE_LU_LEAF columns, factored
+ * by a vectorised unblocked kernel. */
+#define DENSE_LU_NB 256
+#define DENSE_LU_COLS 256
 #define DENSE_LU_LEAF 8
+/* The update multiplies by L11^-1 (a GEMM) instead of solving with L11 (a
+ * TRSM) while max |L11^-1| stays below this; the residual of U12 then grows
+ * at most by |L11^-1||L11| <= NB * DENSE_LU_INV_GROWTH over the TRSM's. */
+#define DENSE_LU_INV_GROWTH 64.0
 
 #endif

@@ -3,9 +3,11 @@
  * OpenBLAS GEMM/TRSM on one thread per call.  The algorithm is written once
  * in dense_lu_tmpl.h and instantiated here for double and float. */
 #include <cblas.h>
+#include <lapacke.h>
 #include <float.h>
 #include <omp.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "blocking.h"
 #include "dense_lu.h"
@@ -22,6 +24,7 @@
 #define LU_GEMM cblas_dgemm
 #define LU_TRSM cblas_dtrsm
 #define LU_TRSV cblas_dtrsv
+#define LU_TRTRI LAPACKE_dtrtri_work
 #define LU_SFMIN DBL_MIN
 #include "dense_lu_tmpl.h"
 #undef LU_T
@@ -29,6 +32,7 @@
 #undef LU_GEMM
 #undef LU_TRSM
 #undef LU_TRSV
+#undef LU_TRTRI
 #undef LU_SFMIN
 
 #define LU_T float
@@ -36,6 +40,7 @@
 #define LU_GEMM cblas_sgemm
 #define LU_TRSM cblas_strsm
 #define LU_TRSV cblas_strsv
+#define LU_TRTRI LAPACKE_strtri_work
 #define LU_SFMIN FLT_MIN
 #include "dense_lu_tmpl.h"
 

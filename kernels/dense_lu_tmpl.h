@@ -3,6 +3,7 @@
  *   LU_T      element type (double, float)
  *   LU_S(f)   f with a precision suffix (f##_d, f##_s)
  *   LU_GEMM, LU_TRSM, LU_TRSV   the cblas routines of that precision
+ *   LU_TRTRI  LAPACKE_?trtri_work
  *   LU_SFMIN  the smallest number whose reciprocal does not overflow
  * Pivot indices inside are 0-based; the public wrappers convert.
  * No include guard: it is meant to be included twice. */
@@ -124,31 +125,75 @@ static void LU_S(panel)(int m, int n, LU_T *A, int lda, int *piv, int *info, int
     LU_S(swap_rows)(A, lda, 0, n1, n1, n, piv);
 }
 
+/* Inverse of the panel's unit lower triangle L11 (kb x kb) into W (leading
+ * dimension kb, zero above the diagonal) by TRTRI; returns max |W(i,j)|.
+ * Multiplying by it turns the update's TRSM into a GEMM: OpenBLAS's TRSM of
+ * this shape runs at 11-15 GFLOP/s on one core, its GEMM at ~70. */
+static LU_T LU_S(invert_l11)(int kb, const LU_T *L, int lda, LU_T *W)
+{
+    for (int j = 0; j < kb; j++) {
+        LU_T *w = W + (size_t)j * kb;
+        const LU_T *l = L + (size_t)j * lda;
+        for (int i = 0; i < j; i++)
+            w[i] = 0;
+        w[j] = 1;
+        for (int i = j + 1; i < kb; i++)
+            w[i] = l[i];
+    }
+    LU_TRTRI(LAPACK_COL_MAJOR, 'L', 'U', kb, W, kb);
+    LU_T g = 0;
+    for (size_t k = 0; k < (size_t)kb * kb; k++) {
+        LU_T a = W[k] < 0 ? -W[k] : W[k];
+        g = a > g ? a : g;
+    }
+    return g;
+}
+
 /* Trailing update of the columns [c0, c1) by the factored panel at column
- * k0 (width kb): apply its interchanges, U12 = L11^-1 A12, A22 -= L21 U12. */
+ * k0 (width kb): apply its interchanges, U12 = L11^-1 A12, A22 -= L21 U12.
+ * With Linv (L11^-1, see invert_l11) and scratch T (kb x (c1 - c0)):
+ * U12 = Linv A12 by GEMM into T, T copied to U12 and used as the GEMM's B. */
 static void LU_S(update)(int n, LU_T *A, int lda, const int *piv, int k0, int kb, int c0,
-                         int c1)
+                         int c1, const LU_T *Linv, LU_T *T)
 {
     LIKWID_MARKER_START("dense_lu_update");
     int r1 = k0 + kb, w = c1 - c0;
     LU_S(swap_rows)(A, lda, c0, c1, k0, r1, piv);
     LU_T *L11 = A + k0 + (size_t)k0 * lda, *U12 = A + k0 + (size_t)c0 * lda;
-    LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, kb, w, 1, L11, lda,
-            U12, lda);
+    const LU_T *B = U12;
+    int ldb = lda;
+    if (Linv && T) {
+        LU_GEMM(CblasColMajor, CblasNoTrans, CblasNoTrans, kb, w, kb, 1, Linv, kb, U12, lda, 0,
+                T, kb);
+        for (int j = 0; j < w; j++)
+            memcpy(U12 + (size_t)j * lda, T + (size_t)j * kb, sizeof(LU_T) * (size_t)kb);
+        B = T;
+        ldb = kb;
+    } else {
+        LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, kb, w, 1, L11,
+                lda, U12, lda);
+    }
     if (n > r1)
-        LU_GEMM(CblasColMajor, CblasNoTrans, CblasNoTrans, n - r1, w, kb, -1, L11 + kb, lda, U12,
-                lda, 1, A + r1 + (size_t)c0 * lda, lda);
+        LU_GEMM(CblasColMajor, CblasNoTrans, CblasNoTrans, n - r1, w, kb, -1, L11 + kb, lda, B,
+                ldb, 1, A + r1 + (size_t)c0 * lda, lda);
     LIKWID_MARKER_STOP("dense_lu_update");
 }
 
-/* Factor the panel of columns [k0, k0 + kb), rows k0..n-1; pivots absolute. */
-static void LU_S(factor_panel)(int n, LU_T *A, int lda, int *piv, int k0, int kb, int *info)
+/* Factor the panel of columns [k0, k0 + kb), rows k0..n-1; pivots absolute.
+ * With W, also L11^-1 into W; returns W, or NULL when there is none or its
+ * entries exceed DENSE_LU_INV_GROWTH (then the update solves by TRSM). */
+static const LU_T *LU_S(factor_panel)(int n, LU_T *A, int lda, int *piv, int k0, int kb,
+                                      int *info, LU_T *W)
 {
     LIKWID_MARKER_START("dense_lu_panel");
-    LU_S(panel)(n - k0, kb, A + k0 + (size_t)k0 * lda, lda, piv + k0, info, k0);
+    LU_T *P = A + k0 + (size_t)k0 * lda;
+    LU_S(panel)(n - k0, kb, P, lda, piv + k0, info, k0);
     for (int k = k0; k < k0 + kb; k++)
         piv[k] += k0;
+    if (W && !(LU_S(invert_l11)(kb, P, lda, W) <= DENSE_LU_INV_GROWTH))
+        W = NULL;
     LIKWID_MARKER_STOP("dense_lu_panel");
+    return W;
 }
 
 /* Blocked right-looking LU with look-ahead depth one.  Step k: thread 0
@@ -163,32 +208,41 @@ static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
     const int nb = DENSE_LU_NB, cw = DENSE_LU_COLS;
     int np = (n + nb - 1) / nb;
     int info = 0;
+    /* L11^-1 of the current and of the next panel (double buffer) */
+    LU_T *W = malloc(sizeof(LU_T) * 2 * (size_t)nb * nb);
+    const LU_T *Linv[2] = {NULL, NULL};
 #pragma omp parallel num_threads(omp_get_max_threads()) default(none) \
-    shared(n, A, lda, piv, info, np, nb, cw)
+    shared(n, A, lda, piv, info, np, nb, cw, W, Linv)
     {
         int tid = omp_get_thread_num();
+        LU_T *T = W ? malloc(sizeof(LU_T) * (size_t)nb * cw) : NULL;
         if (tid == 0)
-            LU_S(factor_panel)(n, A, lda, piv, 0, n < nb ? n : nb, &info);
+            Linv[0] = LU_S(factor_panel)(n, A, lda, piv, 0, n < nb ? n : nb, &info, W);
 #pragma omp barrier
         for (int k = 0; k < np; k++) {
             int k0 = k * nb, kb = n - k0 < nb ? n - k0 : nb, r1 = k0 + kb;
             int nxt = n - r1 < nb ? n - r1 : nb;
+            const LU_T *Li = Linv[k & 1];
             if (tid == 0 && nxt > 0) {
-                LU_S(update)(n, A, lda, piv, k0, kb, r1, r1 + nxt);
-                LU_S(factor_panel)(n, A, lda, piv, r1, nxt, &info);
+                LU_S(update)(n, A, lda, piv, k0, kb, r1, r1 + nxt, Li, T);
+                Linv[(k + 1) & 1] = LU_S(factor_panel)(n, A, lda, piv, r1, nxt, &info,
+                                                       W ? W + (size_t)((k + 1) & 1) * nb * nb
+                                                         : NULL);
             }
             int rest = r1 + nxt, nchunk = (n - rest + cw - 1) / cw;
 #pragma omp for schedule(dynamic, 1)
             for (int c = 0; c < nchunk; c++) {
                 int c0 = rest + c * cw, c1 = c0 + cw < n ? c0 + cw : n;
-                LU_S(update)(n, A, lda, piv, k0, kb, c0, c1);
+                LU_S(update)(n, A, lda, piv, k0, kb, c0, c1, Li, T);
             }
         }
         /* the interchanges of later panels, applied to the finished L columns */
 #pragma omp for schedule(dynamic, 1)
         for (int k = 0; k < np - 1; k++)
             LU_S(swap_rows)(A, lda, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv);
+        free(T);
     }
+    free(W);
     return info;
 }
 
