@@ -15,14 +15,17 @@
 
 /* Dense LU (kernels/dense_lu.c).  DENSE_LU_NB: panel width = the inner
  * dimension k of the trailing update's GEMMs (OpenBLAS's one-thread DGEMM:
- * 68 GFLOP/s at k = 128, 72 at k = 256 on m = 4092); DENSE_LU_COLS: columns
- * per task of the trailing update, a GEMM (m x NB)(NB x COLS).  The GEMM rate
- * hardly depends on COLS from 128 to 2048 (68-73 GFLOP/s, measured on a
- * loaded machine), so the tasks are kept small for the balance at the end of
- * each step.  The recursive panel stops at DENSE_LU_LEAF columns, factored
+ * 68 GFLOP/s at k = 128, 72 at k = 256 on m = 4092); DENSE_LU_COLS: most
+ * columns per task of the trailing update, a GEMM (m x NB)(NB x COLS); the
+ * tasks shrink towards the end of each step (guided, down to NB) for the
+ * balance of the threads.  Each task packs L21 again: 9 % of the time at 256
+ * columns (perf, n = 4092), ~2 % at 1024.  The recursive panel stops at DENSE_LU_LEAF columns, factored
  * by a vectorised unblocked kernel. */
 #define DENSE_LU_NB 256
-#define DENSE_LU_COLS 256
+#define DENSE_LU_COLS 1024
+/* single precision (the mixed solve's factors) */
+#define DENSE_LU_NB_S 256
+#define DENSE_LU_COLS_S 1024
 #define DENSE_LU_LEAF 8
 /* The update multiplies by L11^-1 (a GEMM) instead of solving with L11 (a
  * TRSM) while max |L11^-1| stays below this; the residual of U12 then grows

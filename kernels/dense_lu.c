@@ -26,6 +26,8 @@
 #define LU_TRSV cblas_dtrsv
 #define LU_TRTRI LAPACKE_dtrtri_work
 #define LU_SFMIN DBL_MIN
+#define LU_NB DENSE_LU_NB
+#define LU_COLS DENSE_LU_COLS
 #include "dense_lu_tmpl.h"
 #undef LU_T
 #undef LU_S
@@ -34,6 +36,8 @@
 #undef LU_TRSV
 #undef LU_TRTRI
 #undef LU_SFMIN
+#undef LU_NB
+#undef LU_COLS
 
 #define LU_T float
 #define LU_S(f) f##_s
@@ -42,6 +46,8 @@
 #define LU_TRSV cblas_strsv
 #define LU_TRTRI LAPACKE_strtri_work
 #define LU_SFMIN FLT_MIN
+#define LU_NB DENSE_LU_NB_S
+#define LU_COLS DENSE_LU_COLS_S
 #include "dense_lu_tmpl.h"
 
 static int check_args(int n, const void *A, int lda, const int *ipiv)

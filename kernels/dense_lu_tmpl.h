@@ -4,6 +4,7 @@
  *   LU_S(f)   f with a precision suffix (f##_d, f##_s)
  *   LU_GEMM, LU_TRSM, LU_TRSV   the cblas routines of that precision
  *   LU_TRTRI  LAPACKE_?trtri_work
+ *   LU_NB, LU_COLS  panel width and columns per update task (blocking.h)
  *   LU_SFMIN  the smallest number whose reciprocal does not overflow
  * Pivot indices inside are 0-based; the public wrappers convert.
  * No include guard: it is meant to be included twice. */
@@ -149,6 +150,7 @@ static LU_T LU_S(invert_l11)(int kb, const LU_T *L, int lda, LU_T *W)
     return g;
 }
 
+
 /* Trailing update of the columns [c0, c1) by the factored panel at column
  * k0 (width kb): apply its interchanges, U12 = L11^-1 A12, A22 -= L21 U12.
  * With Linv (L11^-1, see invert_l11) and scratch T (kb x (c1 - c0)):
@@ -196,16 +198,49 @@ static const LU_T *LU_S(factor_panel)(int n, LU_T *A, int lda, int *piv, int k0,
     return W;
 }
 
+/* Panel width for order n: LU_NB, but at least ~6 panels so that small
+ * orders still have trailing columns to share (n = 500: 64, 1037: 160). */
+static int LU_S(panel_width)(int n)
+{
+    int nb = n / 6 / 32 * 32;
+    return nb < 32 ? 32 : nb > LU_NB ? LU_NB : nb;
+}
+
+/* Column tasks of one step's trailing update, [bound[c], bound[c+1]):
+ * guided -- a quarter of what is left, at least nb and at most LU_COLS
+ * columns, a remainder under nb/2 joining the last task -- so that the early
+ * tasks amortise the GEMM's packing of L21 and the late ones balance the
+ * threads.  A function of (rest, n, nb) only, not of the thread count.  At
+ * most 2 * LU_TASKS tasks: none narrower than 1/LU_TASKS of the columns. */
+#ifndef LU_TASKS
+#define LU_TASKS 256
+#endif
+static int LU_S(column_tasks)(int rest, int n, int nb, int *bound)
+{
+    int nt = 0, wmin = (n - rest + LU_TASKS - 1) / LU_TASKS;
+    wmin = wmin > nb ? wmin : nb;
+    for (int c0 = rest; c0 < n;) {
+        int left = n - c0, w = (left / 4 + 31) / 32 * 32;
+        w = w < wmin ? wmin : w > LU_COLS ? LU_COLS : w;
+        if (left - w < nb / 2)
+            w = left;
+        bound[nt++] = c0;
+        c0 += w;
+    }
+    bound[nt] = n;
+    return nt;
+}
+
 /* Blocked right-looking LU with look-ahead depth one.  Step k: thread 0
  * updates the next panel's columns and factors that panel while all threads
- * (thread 0 once it is done) share the rest of the trailing update in fixed
- * blocks of DENSE_LU_COLS columns.  Each OpenBLAS call runs on one thread
- * (it does inside an active parallel region), so the panel factorisation
- * overlaps the update instead of serialising the machine.  The blocks do not
- * depend on the thread count, so neither do the factors. */
+ * (thread 0 once it is done) share the rest of the trailing update in column
+ * tasks.  Each OpenBLAS call runs on one thread (it does inside an active
+ * parallel region), so the panel factorisation overlaps the update instead
+ * of serialising the machine.  Panels and tasks do not depend on the thread
+ * count, so neither do the factors. */
 static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
 {
-    const int nb = DENSE_LU_NB, cw = DENSE_LU_COLS;
+    const int nb = LU_S(panel_width)(n), cw = LU_COLS;
     int np = (n + nb - 1) / nb;
     int info = 0;
     /* L11^-1 of the current and of the next panel (double buffer) */
@@ -215,7 +250,8 @@ static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
     shared(n, A, lda, piv, info, np, nb, cw, W, Linv)
     {
         int tid = omp_get_thread_num();
-        LU_T *T = W ? malloc(sizeof(LU_T) * (size_t)nb * cw) : NULL;
+        int bound[2 * LU_TASKS + 1];
+        LU_T *T = W ? malloc(sizeof(LU_T) * (size_t)nb * (size_t)(cw + nb)) : NULL;
         if (tid == 0)
             Linv[0] = LU_S(factor_panel)(n, A, lda, piv, 0, n < nb ? n : nb, &info, W);
 #pragma omp barrier
@@ -224,17 +260,15 @@ static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
             int nxt = n - r1 < nb ? n - r1 : nb;
             const LU_T *Li = Linv[k & 1];
             if (tid == 0 && nxt > 0) {
+                int b = (k + 1) & 1;
                 LU_S(update)(n, A, lda, piv, k0, kb, r1, r1 + nxt, Li, T);
-                Linv[(k + 1) & 1] = LU_S(factor_panel)(n, A, lda, piv, r1, nxt, &info,
-                                                       W ? W + (size_t)((k + 1) & 1) * nb * nb
-                                                         : NULL);
+                Linv[b] = LU_S(factor_panel)(n, A, lda, piv, r1, nxt, &info,
+                                             W ? W + (size_t)b * nb * nb : NULL);
             }
-            int rest = r1 + nxt, nchunk = (n - rest + cw - 1) / cw;
+            int ntask = LU_S(column_tasks)(r1 + nxt, n, nb, bound);
 #pragma omp for schedule(dynamic, 1)
-            for (int c = 0; c < nchunk; c++) {
-                int c0 = rest + c * cw, c1 = c0 + cw < n ? c0 + cw : n;
-                LU_S(update)(n, A, lda, piv, k0, kb, c0, c1, Li, T);
-            }
+            for (int c = 0; c < ntask; c++)
+                LU_S(update)(n, A, lda, piv, k0, kb, bound[c], bound[c + 1], Li, T);
         }
         /* the interchanges of later panels, applied to the finished L columns */
 #pragma omp for schedule(dynamic, 1)
