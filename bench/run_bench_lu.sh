@@ -1,0 +1,94 @@
+#!/bin/sh
+# Dense LU benchmark (kernels/dense_lu.c, docs/kernels.md) -> results/bench/lu/,
+# results/bench/lu_summary.md, results/figures/lu_rates.png.
+# Usage: bench/run_bench_lu.sh [DROPSHEET]   (make bench runs it; ~3-5 min on 2 idle cores)
+# LU_REPS (default 3) repetitions per process, LU_SIZES the orders of the random matrices.
+#
+# Every point is one `dropsheet bench-lu` process: the tuned LU, the mixed-precision
+# solve and LAPACKE dgetrf on copies of one matrix, best of REPS interleaved repetitions
+# (same process, so a shared machine's load falls on all of them alike).  hyperfine
+# times the whole process (matrix set-up included) and keeps the program's JSON.
+#   lu_<matrix>_n<N>_<T>t.json            the program's JSON (times, GFLOP/s, backward errors)
+#   hyperfine_lu_<matrix>_n<N>_<T>t.json  hyperfine over that process
+set -eu
+ds=${1:-./bin/dropsheet}
+out=results/bench/lu
+reps=${LU_REPS:-3}
+sizes=${LU_SIZES:-500 1037 2000 4092 6000}
+mkdir -p "$out" results/figures
+command -v hyperfine >/dev/null 2>&1 || {
+  echo "run_bench_lu: hyperfine not found (make deps-bench installs it)" >&2
+  exit 1
+}
+num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
+
+point() { # matrix n threads [extra options]
+  m=$1 n=$2 t=$3
+  shift 3
+  tag="${m}_n${n}_${t}t"
+  hyperfine --runs 1 --output "$out/lu_$tag.json.tmp" --export-json "$out/hyperfine_lu_$tag.json.tmp" \
+    "$ds bench-lu --n $n --threads $t --matrix $m --reps $reps $*" > /dev/null
+  mv "$out/lu_$tag.json.tmp" "$out/lu_$tag.json"
+  mv "$out/hyperfine_lu_$tag.json.tmp" "$out/hyperfine_lu_$tag.json"
+  f="$out/lu_$tag.json"
+  echo "lu $tag: own/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_s "$f")" 'BEGIN{printf "%.2f", a/b}')," \
+       "mixed/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_mixed_s "$f")" 'BEGIN{printf "%.2f", a/b}')"
+}
+
+for n in $sizes; do
+  for t in 1 2; do
+    point random "$n" "$t"
+  done
+done
+# the enhanced system itself: coarse (n = 1037) and fine (n = 4092) clamped scene
+for t in 1 2; do
+  point enhanced 1037 "$t" --mesh coarse
+  point enhanced 4092 "$t" --mesh fine
+done
+
+# ---- table and figure ----
+csv="$out/lu_rates.csv"
+echo "matrix,n,threads,dgetrf_s,lu_s,lu_mixed_s,dgemm_gflops,dgetrf_gflops,lu_gflops,lu_mixed_gflops,own_over_dgetrf,mixed_over_dgetrf,corrections,be_dgetrf,be_lu,be_mixed" > "$csv"
+for f in "$out"/lu_random_n*_*t.json "$out"/lu_enhanced_n*_*t.json; do
+  [ -f "$f" ] || continue
+  m=$(sed -n 's/.*"matrix": *"\([^"]*\)".*/\1/p' "$f")
+  d=$(num dgetrf_s "$f"); l=$(num lu_s "$f"); x=$(num lu_mixed_s "$f")
+  echo "$m,$(num n "$f"),$(num threads "$f"),$d,$l,$x,$(num dgemm_gflops "$f"),$(num dgetrf_gflops "$f"),$(num lu_gflops "$f"),$(num lu_mixed_gflops "$f"),$(awk -v a="$d" -v b="$l" 'BEGIN{print a/b}'),$(awk -v a="$d" -v b="$x" 'BEGIN{print a/b}'),$(num mixed_corrections "$f"),$(num backward_error_dgetrf "$f"),$(num backward_error_lu "$f"),$(num backward_error_mixed "$f")"
+done > "$csv.body"
+sort -t, -k1,1 -k3,3n -k2,2n "$csv.body" >> "$csv"
+rm -f "$csv.body"
+
+{
+  echo "# Dense LU against OpenBLAS dgetrf (regenerate with make bench)"
+  echo
+  echo "One process per row, best of $reps interleaved repetitions; flops 2n^3/3. The machine is"
+  echo "shared with other jobs: compare the ratios, which come from one process each."
+  echo "dgemm = OpenBLAS DGEMM (n x 512)(512 x n) on all threads, the update's shape at full width."
+  echo "Backward errors |b - Ax|/(|A||x| n eps); the mixed solve refines to 1e-12 normwise."
+  echo
+  echo "| matrix | n | threads | dgetrf s | own s | mixed s | own/dgetrf | mixed/dgetrf | dgetrf GF/s | own GF/s | mixed GF/s | dgemm GF/s | corrections | be dgetrf | be own | be mixed |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  tail -n +2 "$csv" | awk -F, '{printf "| %s | %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %d | %.2g | %.2g | %.2g |\n",
+    $1, $2, $3, $4, $5, $6, $11, $12, $8, $9, $10, $7, $13, $14, $15, $16}'
+} > results/bench/lu_summary.md
+cat results/bench/lu_summary.md
+
+command -v gnuplot >/dev/null 2>&1 || { echo "run_bench_lu: gnuplot not found, no figure" >&2; exit 0; }
+gnuplot <<GP
+set terminal pngcairo size 1200,500 font ",11"
+set output "results/figures/lu_rates.png"
+set termoption noenhanced
+set datafile separator ","
+set multiplot layout 1,2 title "Dense LU on this machine (shared, best of $reps): random matrices, GFLOP/s = (2n^3/3)/t"
+set xlabel "n"; set ylabel "GFLOP/s"; set grid; set key bottom right; set logscale x
+set xrange [400:7000]
+do for [t=1:2] {
+  set title sprintf("%d thread%s", t, t > 1 ? "s" : "")
+  plot "< awk -F, -v t=".t." 'NR>1 && \$1==\"random\" && \$3==t' $csv" u 2:9 w lp pt 7 lw 2 t "own LU", \
+       "" u 2:10 w lp pt 5 t "mixed (single LU + refinement)", \
+       "" u 2:8 w lp pt 9 t "OpenBLAS dgetrf", \
+       "" u 2:7 w l dt 2 lw 2 t "OpenBLAS dgemm (n x 512 x n)"
+}
+unset multiplot
+GP
+echo "figure: results/figures/lu_rates.png"
