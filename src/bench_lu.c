@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "bench_lu.h"
 #include "blocking.h"
@@ -172,10 +173,26 @@ static int parse_opts(int argc, char **argv, bench_lu_opts *o)
 
 typedef struct bench_lu_result {
     double t_ref, t_lu, t_mixed, t_gemm, be_ref, be_lu, be_mixed;
+    double c_ref, c_lu, c_mixed; /* process CPU seconds of the best call */
     int info_ref, info_lu, corrections;
 } bench_lu_result;
 
-static double seconds_since(double t0) { return omp_get_wtime() - t0; }
+static double cpu_seconds(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Keep the best wall time and the CPU time of that call. */
+static void keep_best(double w0, double c0, double *best, double *cpu)
+{
+    double w = omp_get_wtime() - w0, c = cpu_seconds() - c0;
+    if (w < *best) {
+        *best = w;
+        *cpu = c;
+    }
+}
 
 /* One repetition of each, interleaved; keeps the best times. */
 static void time_all(int n, int tr, const double *A0, const double *b, double *A, double *x,
@@ -185,32 +202,34 @@ static void time_all(int n, int tr, const double *A0, const double *b, double *A
     char trans = tr ? 'T' : 'N';
     double *r = work; /* the mixed solve's work is free between calls */
     memcpy(A, A0, sizeof(double) * nn);
-    double t0 = omp_get_wtime();
+    double c0 = cpu_seconds(), t0 = omp_get_wtime();
     res->info_ref = dense_lu_dgetrf_ref(n, A, n, ipiv);
-    res->t_ref = fmin(res->t_ref, seconds_since(t0));
+    keep_best(t0, c0, &res->t_ref, &res->c_ref);
     memcpy(x, b, sizeof(double) * (size_t)n);
     dense_lu_dgetrs_ref(trans, n, 1, A, n, ipiv, x, n);
     res->be_ref = backward_error(tr, n, A0, x, b, anorm, r);
 
     memcpy(A, A0, sizeof(double) * nn);
+    c0 = cpu_seconds();
     t0 = omp_get_wtime();
     res->info_lu = dense_lu_dgetrf(n, A, n, ipiv);
-    res->t_lu = fmin(res->t_lu, seconds_since(t0));
+    keep_best(t0, c0, &res->t_lu, &res->c_lu);
     memcpy(x, b, sizeof(double) * (size_t)n);
     dense_lu_dgetrs(trans, n, 1, A, n, ipiv, x, n);
     res->be_lu = backward_error(tr, n, A0, x, b, anorm, r);
 
+    c0 = cpu_seconds();
     t0 = omp_get_wtime();
     res->corrections = dense_lu_mixed_solve(trans, n, A0, n, LUs, ipiv, b, x, work, -1,
                                             BENCH_LU_TOL, BENCH_LU_MAXIT);
-    res->t_mixed = fmin(res->t_mixed, seconds_since(t0));
+    keep_best(t0, c0, &res->t_mixed, &res->c_mixed);
     res->be_mixed = backward_error(tr, n, A0, x, b, anorm, r);
 
     /* the trailing update's shape at full width: (n x k) (k x n), k = 512 */
     int k = n < 512 ? n : 512;
     t0 = omp_get_wtime();
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, k, -1, A0, n, A0, n, 1, A, n);
-    res->t_gemm = fmin(res->t_gemm, seconds_since(t0) / (2.0 * n * (double)n * k));
+    res->t_gemm = fmin(res->t_gemm, (omp_get_wtime() - t0) / (2.0 * n * (double)n * k));
 }
 
 static int print_result(const bench_lu_opts *o, int n, const bench_lu_result *res)
@@ -225,10 +244,14 @@ static int print_result(const bench_lu_opts *o, int n, const bench_lu_result *re
     out_json_str(&j, "matrix", o->enhanced ? (o->fine ? "enhanced_fine" : "enhanced_coarse")
                                            : "random");
     out_json_int(&j, "reps", o->reps);
-    out_json_int(&j, "nb", DENSE_LU_NB);
+    out_json_int(&j, "nb_max", DENSE_LU_NB);
     out_json_num(&j, "dgetrf_s", res->t_ref);
     out_json_num(&j, "lu_s", res->t_lu);
     out_json_num(&j, "lu_mixed_s", res->t_mixed);
+    /* CPU seconds of those calls: below threads x wall, the threads lacked cores */
+    out_json_num(&j, "dgetrf_cpu_s", res->c_ref);
+    out_json_num(&j, "lu_cpu_s", res->c_lu);
+    out_json_num(&j, "lu_mixed_cpu_s", res->c_mixed);
     out_json_num(&j, "dgemm_gflops", 1e-9 / res->t_gemm);
     out_json_num(&j, "dgetrf_gflops", 1e-9 * flops / res->t_ref);
     out_json_num(&j, "lu_gflops", 1e-9 * flops / res->t_lu);
@@ -288,7 +311,7 @@ int bench_lu_main(int argc, char **argv)
         LIKWID_MARKER_INIT;
         int tr = o.enhanced; /* K is row-major: the column-major K^T, solved with 'T' */
         double anorm = op_norm_inf(tr, n, A0);
-        bench_lu_result res = {INFINITY, INFINITY, INFINITY, INFINITY, 0, 0, 0, 0, 0, 0};
+        bench_lu_result res = {INFINITY, INFINITY, INFINITY, INFINITY, 0, 0, 0, 0, 0, 0, 0, 0, 0};
         for (int rep = 0; rep < o.reps; rep++)
             time_all(n, tr, A0, b, A, x, LUs, ipiv, work, anorm, &res);
         LIKWID_MARKER_CLOSE;
