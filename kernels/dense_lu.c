@@ -6,6 +6,7 @@
 #include <lapacke.h>
 #include <float.h>
 #include <omp.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,6 +27,8 @@
 #define LU_TRSV cblas_dtrsv
 #define LU_TRTRI LAPACKE_dtrtri_work
 #define LU_SFMIN DBL_MIN
+#define LU_U uint64_t
+#define LU_ABS_MASK 0x7fffffffffffffffULL
 #define LU_NB DENSE_LU_NB
 #define LU_COLS DENSE_LU_COLS
 #include "dense_lu_tmpl.h"
@@ -36,6 +39,8 @@
 #undef LU_TRSV
 #undef LU_TRTRI
 #undef LU_SFMIN
+#undef LU_U
+#undef LU_ABS_MASK
 #undef LU_NB
 #undef LU_COLS
 
@@ -46,6 +51,8 @@
 #define LU_TRSV cblas_strsv
 #define LU_TRTRI LAPACKE_strtri_work
 #define LU_SFMIN FLT_MIN
+#define LU_U uint32_t
+#define LU_ABS_MASK 0x7fffffffU
 #define LU_NB DENSE_LU_NB_S
 #define LU_COLS DENSE_LU_COLS_S
 #include "dense_lu_tmpl.h"

@@ -6,6 +6,7 @@
  *   LU_TRTRI  LAPACKE_?trtri_work
  *   LU_NB, LU_COLS  panel width and columns per update task (blocking.h)
  *   LU_SFMIN  the smallest number whose reciprocal does not overflow
+ *   LU_U, LU_ABS_MASK  unsigned integer of the same size, all bits but the sign
  * Pivot indices inside are 0-based; the public wrappers convert.
  * No include guard: it is meant to be included twice. */
 
@@ -46,18 +47,41 @@ static void LU_S(swap_rows_back)(LU_T *A, int lda, int c0, int c1, int k1, int k
 }
 
 /* Largest |a[i]|, i < m, and the first index reaching it (LAPACK's i?amax
- * rule).  The maximum is a vectorised reduction, the index a short scan. */
+ * rule).  Compared as the bit patterns of |a[i]| (sign bit cleared), which
+ * order as the numbers do: an integer max reduction vectorises, a floating
+ * one does not without -ffast-math; the scalar loops were ~40 % of a panel's
+ * time.  (A NaN compares above everything, so it becomes the pivot and shows
+ * up in the factors.)  The index is found by blocks of LU_LANES. */
+#ifndef LU_LANES
+#define LU_LANES 16
+#endif
 static int LU_S(iamax)(int m, const LU_T *a, LU_T *amax)
 {
-    LU_T v = 0;
+    LU_U v = 0;
     for (int i = 0; i < m; i++) {
-        LU_T t = a[i] < 0 ? -a[i] : a[i];
-        v = t > v ? t : v;
+        LU_U x;
+        memcpy(&x, a + i, sizeof x);
+        x &= LU_ABS_MASK;
+        v = x > v ? x : v;
     }
-    *amax = v;
-    for (int i = 0; i < m; i++)
-        if (a[i] == v || a[i] == -v)
+    memcpy(amax, &v, sizeof v);
+    int i = 0;
+    for (; i + LU_LANES <= m; i += LU_LANES) {
+        int hit = 0;
+        for (int l = 0; l < LU_LANES; l++) {
+            LU_U x;
+            memcpy(&x, a + i + l, sizeof x);
+            hit |= (x & LU_ABS_MASK) == v;
+        }
+        if (hit)
+            break;
+    }
+    for (; i < m; i++) {
+        LU_U x;
+        memcpy(&x, a + i, sizeof x);
+        if ((x & LU_ABS_MASK) == v)
             return i;
+    }
     return 0;
 }
 
