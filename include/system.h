@@ -1,5 +1,6 @@
 /* system.h -- constraints and the enhanced friction system of the paper's
- * Eq. (dynamic_enhanced), solved by dense LU every step.
+ * Eq. (dynamic_enhanced), solved by a dense LU (double, or single refined in
+ * double), or by GMRES preconditioned with the kept factors of an earlier K.
  *
  * The droplet rows G0 u = F + sum_k lambda_k c_k with
  *   G0 = X^{-1}(C_d + Y) + D        (D: contact-line and slip friction, per-vertex 3x3)
@@ -49,7 +50,7 @@ typedef struct enhanced_system {
     double *b;        /* n */
     double *sol;      /* n */
     int *ipiv;        /* n */
-    double *gc, *gD;  /* n each: rank-one parts of the deflated X (work) */
+    double *g;        /* n: the row vector of the deflation's rank-one part (work) */
     int *dlist;       /* nv: vertices whose friction block D is not zero (work) */
     double rcond;     /* reciprocal condition number (inf-norm) of the last factored K,
                        * set by enhanced_system_rcond (not by every solve) */

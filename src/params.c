@@ -38,6 +38,7 @@ void params_defaults(ds_params *p)
     p->t_end = 1.0;
     p->t_relax = 0.05;
     p->strain_rate = 1.0;
+    p->lu_mixed = 1; /* faster at the same backward error (docs/model.md section 5) */
     strcpy(p->out_dir, "results/run");
     p->threads = 0;
     p->quiet = 0;

@@ -92,8 +92,7 @@ static void free_arrays(enhanced_system *s)
     free(s->b);
     free(s->sol);
     free(s->ipiv);
-    free(s->gc);
-    free(s->gD);
+    free(s->g);
     free(s->dlist);
     free(s->LU);
     free(s->LUs);
@@ -130,14 +129,13 @@ static int ensure_size(enhanced_system *s, int n)
     s->k_factored = 0;
     size_t nn = (size_t)n;
     s->res = malloc(sizeof(double) * nn);
-    s->gc = malloc(sizeof(double) * nn);
-    s->gD = malloc(sizeof(double) * nn);
+    s->g = malloc(sizeof(double) * nn);
     s->dlist = malloc(sizeof(int) * nn);
     s->K = malloc(sizeof(double) * nn * nn);
     s->b = malloc(sizeof(double) * nn);
     s->sol = malloc(sizeof(double) * nn);
     s->ipiv = malloc(sizeof(int) * nn);
-    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->gc || !s->gD || !s->res || !s->dlist) {
+    if (!s->K || !s->b || !s->sol || !s->ipiv || !s->g || !s->res || !s->dlist) {
         s->n_cap = 0;
         return -1;
     }
@@ -185,7 +183,7 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
     double gF = 0;
     for (int k = 0; k < nu; k++)
         gF += ghat[k] * F[k];
-    double *g = s->gD;
+    double *g = s->g;
     memset(g, 0, sizeof(double) * (size_t)n);
     for (int k = 0; k < m; k++)
         for (int p = c->start[k]; p < c->start[k + 1]; p++)
