@@ -101,6 +101,7 @@ typedef struct enhanced_system {
     double t_fresh, t_iter;
     double cost_cycle, cost_last, cost_prev, cost_first;
     int cycle_solves;
+    int reuse_skip, reuse_backoff; /* solves to wait after an abandoned GMRES, and the next wait */
 } enhanced_system;
 
 void enhanced_system_init(enhanced_system *s);

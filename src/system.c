@@ -567,8 +567,15 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
      * solve the first reusing solve of the last cycle, decaying while
      * skipped) is below the mean, else factor (the renewal rule).  GMRES
      * stops at t_fresh / t_iter iterations: beyond them it costs more than
-     * a fresh factorisation. */
+     * a fresh factorisation; after such a stop the solver waits 1, 2, 4,
+     * ... 64 solves (doubling while the attempts keep failing) before it
+     * tries again, so a scene where reuse does not pay wastes little. */
     int try_reuse = s->reuse && s->lu_n == n && s->lu_kind != ES_LU_NONE;
+    if (try_reuse && s->reuse_skip > 0) {
+        /* after an attempt that passed the break-even: wait 1, 2, 4, ... 64 solves */
+        s->reuse_skip--;
+        try_reuse = 0;
+    }
     if (try_reuse) {
         double pred = s->cycle_solves == 1 ? s->cost_first
                                            : s->cost_last + fmax(0, s->cost_last - s->cost_prev);
@@ -601,8 +608,13 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
             s->cost_cycle += c;
             s->cycle_solves++;
             s->n_reused++;
+            s->reuse_backoff = 0;
         } else {
             s->gmres_abandoned++;
+            s->reuse_backoff = s->reuse_backoff ? 2 * s->reuse_backoff : 1;
+            if (s->reuse_backoff > 64)
+                s->reuse_backoff = 64;
+            s->reuse_skip = s->reuse_backoff;
         }
     }
     if (!reused) {
