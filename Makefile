@@ -73,6 +73,9 @@ $(BUILD)/tests/%: tests/%.c $(TEST_UTIL) $(LIB) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(TEST_UTIL) $(LIB) $(LDLIBS)
 
+# the LU schedule model compiles kernels/dense_lu.c into itself: kernel flags
+$(BUILD)/bench/bench_lu_model: ALL_CFLAGS += $(KERNEL_CFLAGS)
+
 $(BUILD)/bench/%: bench/%.c $(LIB) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)

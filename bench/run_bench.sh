@@ -36,5 +36,5 @@ DROPSHEET=./bin/dropsheet sh bench/bench_step.sh
 hyperfine --runs 1 --export-json "$out/make_run_default.json" \
   "./bin/dropsheet run --protocol clamped --theta-eq 90 --thickness 0.02 --mesh coarse --quiet --out results/run" > /dev/null
 echo "default scene: $(sed -n 's/.*"mean": *\([0-9.]*\).*/\1/p' "$out/make_run_default.json" | head -1) s"
-sh bench/run_bench_lu.sh ./bin/dropsheet   # dense LU -> results/bench/lu_summary.md
+BUILD="$build" sh bench/run_bench_lu.sh ./bin/dropsheet   # dense LU -> results/bench/lu_summary.md
 sh bench/summarize.sh

@@ -10,7 +10,12 @@
 # times the whole process (matrix set-up included) and keeps the program's JSON.
 #   lu_<matrix>_n<N>_<T>t.json            the program's JSON (times, GFLOP/s, backward errors)
 #   hyperfine_lu_<matrix>_n<N>_<T>t.json  hyperfine over that process
+#   model_n<N>.json                       bench_lu_model: the tuned LU's pieces timed in CPU
+#                                         time on one thread, its schedule replayed on 2 free
+#                                         cores (what a 2-thread run takes on an idle machine)
+# Usage note: BUILD (default build) holds bench/bench_lu_model.
 set -eu
+build=${BUILD:-build}
 ds=${1:-./bin/dropsheet}
 out=results/bench/lu
 reps=${LU_REPS:-3}
@@ -39,6 +44,10 @@ for n in $sizes; do
   for t in 1 2; do
     point random "$n" "$t"
   done
+done
+for n in $sizes; do
+  "$build/bench/bench_lu_model" "$n" "$reps" 2 > "$out/model_n$n.json.tmp"
+  mv "$out/model_n$n.json.tmp" "$out/model_n$n.json"
 done
 # the enhanced system itself: coarse (n = 1037) and fine (n = 4092) clamped scene
 for t in 1 2; do
@@ -70,6 +79,18 @@ rm -f "$csv.body"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   tail -n +2 "$csv" | awk -F, '{printf "| %s | %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %d | %.2g | %.2g | %.2g |\n",
     $1, $2, $3, $4, $5, $6, $11, $12, $8, $9, $10, $7, $13, $14, $15, $16}'
+  echo
+  echo "Schedule model (bench/bench_lu_model.c): the tuned LU's pieces timed in CPU time on one"
+  echo "thread, replayed on 2 free cores -- what the 2-thread run takes when no other job runs."
+  echo
+  echo "| n | nb | own 1-thread CPU s | own GF/s | modelled 2 threads s | modelled GF/s | speed-up | dgetrf 1-thread CPU s | dgetrf GF/s |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  for n in $sizes; do
+    f="$out/model_n$n.json"
+    [ -f "$f" ] || continue
+    c=$(num lu_cpu_1t_s "$f")
+    echo "| $n | $(num nb "$f") | $c | $(awk -v n="$n" -v t="$c" 'BEGIN{printf "%.1f", 2*n*n*n/3/t*1e-9}') | $(num lu_model_s "$f") | $(num lu_model_gflops "$f") | $(num model_speedup "$f") | $(num dgetrf_cpu_1t_s "$f") | $(num dgetrf_1t_gflops "$f") |"
+  done
 } > results/bench/lu_summary.md
 cat results/bench/lu_summary.md
 

@@ -222,11 +222,14 @@ static const LU_T *LU_S(factor_panel)(int n, LU_T *A, int lda, int *piv, int k0,
     return W;
 }
 
-/* Panel width for order n: LU_NB, but at least ~6 panels so that small
- * orders still have trailing columns to share (n = 500: 64, 1037: 160). */
+/* Panel width for order n: LU_NB, but at least ~8 panels, so that the
+ * look-ahead panel (one thread) does not hold up the other threads at the
+ * end of small orders (n = 500: 32, 1037: 128, 2000: 224; chosen with the
+ * schedule model of docs/kernels.md: n = 1037 on 2 threads 55 -> 68 GFLOP/s
+ * from n/6 to n/8). */
 static int LU_S(panel_width)(int n)
 {
-    int nb = n / 6 / 32 * 32;
+    int nb = n / 8 / 32 * 32;
     return nb < 32 ? 32 : nb > LU_NB ? LU_NB : nb;
 }
 
