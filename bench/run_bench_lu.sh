@@ -40,12 +40,14 @@ point() { # matrix n threads [extra options]
        "mixed/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_mixed_s "$f")" 'BEGIN{printf "%.2f", a/b}')"
 }
 
+if [ -z "${LU_PLOT_ONLY:-}" ]; then # LU_PLOT_ONLY=1: table and figure from the existing JSON
 for n in $sizes; do
   for t in 1 2; do
     point random "$n" "$t"
   done
 done
 for n in $sizes; do
+  [ -n "${LU_PLOT_ONLY:-}" ] && break
   "$build/bench/bench_lu_model" "$n" "$reps" 2 > "$out/model_n$n.json.tmp"
   mv "$out/model_n$n.json.tmp" "$out/model_n$n.json"
 done
@@ -54,6 +56,7 @@ for t in 1 2; do
   point enhanced 1037 "$t" --mesh coarse
   point enhanced 4092 "$t" --mesh fine
 done
+fi
 
 # ---- table and figure ----
 csv="$out/lu_rates.csv"
@@ -94,6 +97,13 @@ rm -f "$csv.body"
 } > results/bench/lu_summary.md
 cat results/bench/lu_summary.md
 
+mcsv="$out/lu_model.csv"
+echo "n,lu_model_gflops,lu_1t_cpu_gflops,dgetrf_1t_cpu_gflops" > "$mcsv"
+for n in $sizes; do
+  f="$out/model_n$n.json"
+  [ -f "$f" ] || continue
+  echo "$n,$(num lu_model_gflops "$f"),$(awk -v n="$n" -v t="$(num lu_cpu_1t_s "$f")" 'BEGIN{print 2*n*n*n/3/t*1e-9}'),$(num dgetrf_1t_gflops "$f")" >> "$mcsv"
+done
 command -v gnuplot >/dev/null 2>&1 || { echo "run_bench_lu: gnuplot not found, no figure" >&2; exit 0; }
 gnuplot <<GP
 set terminal pngcairo size 1200,500 font ",11"
@@ -101,14 +111,16 @@ set output "results/figures/lu_rates.png"
 set termoption noenhanced
 set datafile separator ","
 set multiplot layout 1,2 title "Dense LU on this machine (shared, best of $reps): random matrices, GFLOP/s = (2n^3/3)/t"
-set xlabel "n"; set ylabel "GFLOP/s"; set grid; set key bottom right; set logscale x
+set xlabel "n"; set ylabel "GFLOP/s"; set grid; set key top left; set logscale x
 set xrange [400:7000]
 do for [t=1:2] {
-  set title sprintf("%d thread%s", t, t > 1 ? "s" : "")
+  set title sprintf("%d thread%s (wall time; the other jobs' load is in it)", t, t > 1 ? "s" : "")
   plot "< awk -F, -v t=".t." 'NR>1 && \$1==\"random\" && \$3==t' $csv" u 2:9 w lp pt 7 lw 2 t "own LU", \
        "" u 2:10 w lp pt 5 t "mixed (single LU + refinement)", \
        "" u 2:8 w lp pt 9 t "OpenBLAS dgetrf", \
-       "" u 2:7 w l dt 2 lw 2 t "OpenBLAS dgemm (n x 512 x n)"
+       "" u 2:7 w l dt 2 lw 2 t "OpenBLAS dgemm (n x 512 x n)", \
+       "$mcsv" u 1:(t == 1 ? \$3 : \$2) w lp pt 6 lw 2 dt 3 t (t == 1 ? "own LU, CPU time" : "own LU, schedule model on 2 free cores"), \
+       "$mcsv" u 1:(t == 1 ? \$4 : 1/0) w lp pt 8 dt 3 t (t == 1 ? "dgetrf, CPU time" : "")
 }
 unset multiplot
 GP
