@@ -10,7 +10,12 @@
 # times the whole process (matrix set-up included) and keeps the program's JSON.
 #   lu_<matrix>_n<N>_<T>t.json            the program's JSON (times, GFLOP/s, backward errors)
 #   hyperfine_lu_<matrix>_n<N>_<T>t.json  hyperfine over that process
+#   model_n<N>.json                       bench_lu_model: the tuned LU's pieces timed in CPU
+#                                         time on one thread, its schedule replayed on 2 free
+#                                         cores (what a 2-thread run takes on an idle machine)
+# Usage note: BUILD (default build) holds bench/bench_lu_model.
 set -eu
+build=${BUILD:-build}
 ds=${1:-./bin/dropsheet}
 out=results/bench/lu
 reps=${LU_REPS:-3}
@@ -35,16 +40,23 @@ point() { # matrix n threads [extra options]
        "mixed/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_mixed_s "$f")" 'BEGIN{printf "%.2f", a/b}')"
 }
 
+if [ -z "${LU_PLOT_ONLY:-}" ]; then # LU_PLOT_ONLY=1: table and figure from the existing JSON
 for n in $sizes; do
   for t in 1 2; do
     point random "$n" "$t"
   done
+done
+for n in $sizes; do
+  [ -n "${LU_PLOT_ONLY:-}" ] && break
+  "$build/bench/bench_lu_model" "$n" "$reps" 2 > "$out/model_n$n.json.tmp"
+  mv "$out/model_n$n.json.tmp" "$out/model_n$n.json"
 done
 # the enhanced system itself: coarse (n = 1037) and fine (n = 4092) clamped scene
 for t in 1 2; do
   point enhanced 1037 "$t" --mesh coarse
   point enhanced 4092 "$t" --mesh fine
 done
+fi
 
 # ---- table and figure ----
 csv="$out/lu_rates.csv"
@@ -70,9 +82,28 @@ rm -f "$csv.body"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   tail -n +2 "$csv" | awk -F, '{printf "| %s | %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %d | %.2g | %.2g | %.2g |\n",
     $1, $2, $3, $4, $5, $6, $11, $12, $8, $9, $10, $7, $13, $14, $15, $16}'
+  echo
+  echo "Schedule model (bench/bench_lu_model.c): the tuned LU's pieces timed in CPU time on one"
+  echo "thread, replayed on 2 free cores -- what the 2-thread run takes when no other job runs."
+  echo
+  echo "| n | nb | own 1-thread CPU s | own GF/s | modelled 2 threads s | modelled GF/s | speed-up | dgetrf 1-thread CPU s | dgetrf GF/s |"
+  echo "|---|---|---|---|---|---|---|---|---|"
+  for n in $sizes; do
+    f="$out/model_n$n.json"
+    [ -f "$f" ] || continue
+    c=$(num lu_cpu_1t_s "$f")
+    echo "| $n | $(num nb "$f") | $c | $(awk -v n="$n" -v t="$c" 'BEGIN{printf "%.1f", 2*n*n*n/3/t*1e-9}') | $(num lu_model_s "$f") | $(num lu_model_gflops "$f") | $(num model_speedup "$f") | $(num dgetrf_cpu_1t_s "$f") | $(num dgetrf_1t_gflops "$f") |"
+  done
 } > results/bench/lu_summary.md
 cat results/bench/lu_summary.md
 
+mcsv="$out/lu_model.csv"
+echo "n,lu_model_gflops,lu_1t_cpu_gflops,dgetrf_1t_cpu_gflops" > "$mcsv"
+for n in $sizes; do
+  f="$out/model_n$n.json"
+  [ -f "$f" ] || continue
+  echo "$n,$(num lu_model_gflops "$f"),$(awk -v n="$n" -v t="$(num lu_cpu_1t_s "$f")" 'BEGIN{print 2*n*n*n/3/t*1e-9}'),$(num dgetrf_1t_gflops "$f")" >> "$mcsv"
+done
 command -v gnuplot >/dev/null 2>&1 || { echo "run_bench_lu: gnuplot not found, no figure" >&2; exit 0; }
 gnuplot <<GP
 set terminal pngcairo size 1200,500 font ",11"
@@ -80,14 +111,16 @@ set output "results/figures/lu_rates.png"
 set termoption noenhanced
 set datafile separator ","
 set multiplot layout 1,2 title "Dense LU on this machine (shared, best of $reps): random matrices, GFLOP/s = (2n^3/3)/t"
-set xlabel "n"; set ylabel "GFLOP/s"; set grid; set key bottom right; set logscale x
+set xlabel "n"; set ylabel "GFLOP/s"; set grid; set key top left; set logscale x
 set xrange [400:7000]
 do for [t=1:2] {
-  set title sprintf("%d thread%s", t, t > 1 ? "s" : "")
+  set title sprintf("%d thread%s (wall time; the other jobs' load is in it)", t, t > 1 ? "s" : "")
   plot "< awk -F, -v t=".t." 'NR>1 && \$1==\"random\" && \$3==t' $csv" u 2:9 w lp pt 7 lw 2 t "own LU", \
        "" u 2:10 w lp pt 5 t "mixed (single LU + refinement)", \
        "" u 2:8 w lp pt 9 t "OpenBLAS dgetrf", \
-       "" u 2:7 w l dt 2 lw 2 t "OpenBLAS dgemm (n x 512 x n)"
+       "" u 2:7 w l dt 2 lw 2 t "OpenBLAS dgemm (n x 512 x n)", \
+       "$mcsv" u 1:(t == 1 ? \$3 : \$2) w lp pt 6 lw 2 dt 3 t (t == 1 ? "own LU, CPU time" : "own LU, schedule model on 2 free cores"), \
+       "$mcsv" u 1:(t == 1 ? \$4 : 1/0) w lp pt 8 dt 3 t (t == 1 ? "dgetrf, CPU time" : "")
 }
 unset multiplot
 GP
