@@ -41,6 +41,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
+.PHONY: FORCE
 .PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
         clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study
 .DELETE_ON_ERROR:
@@ -76,6 +77,18 @@ $(BUILD)/tests/%: tests/%.c $(TEST_UTIL) $(LIB) $(HDRS)
 $(BUILD)/bench/%: bench/%.c $(LIB) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+# Provenance (src/provenance.c): git commit and compiler flags, rewritten
+# only when they change, so nothing is rebuilt for nothing.
+$(BUILD)/ds_build_info.h: FORCE
+	@mkdir -p $(@D)
+	@c=$$(git describe --always --dirty --abbrev=12 2>/dev/null || echo unknown); \
+	 printf '#define DS_COMMIT "%s"\n#define DS_CFLAGS "%s"\n#define DS_KERNEL_CFLAGS "%s"\n' \
+	   "$$c" '$(subst ",\",$(CC) $(ALL_CFLAGS))' '$(subst ",\",$(KERNEL_CFLAGS))' > $@.new; \
+	 if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
+$(BUILD)/src/provenance.o: $(BUILD)/ds_build_info.h
+$(BUILD)/src/provenance.o: ALL_CFLAGS += -I$(BUILD)
+FORCE:
 
 deps:
 	@sh scripts/install-deps.sh build

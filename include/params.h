@@ -28,7 +28,7 @@ typedef struct ds_params {
     char sheet_mesh[256];   /* empty: meshes/sheet_<coarse|fine>.msh */
     /* time integration */
     double dt;              /* fixed step (> 0) or 0 for automatic */
-    double t_end;           /* end time; run stops earlier at equilibrium */
+    double t_end;           /* end time cap; the run stops earlier at equilibrium */
     double t_relax;         /* relaxation before stretching (0.05) */
     double strain_rate;     /* de/dt of the stretching stage */
     int explicit_step;      /* 1: explicit Euler (--scheme explicit), 0: semi-implicit */
@@ -47,6 +47,8 @@ typedef struct ds_params {
     int threads;            /* 0 = OpenMP default */
     int quiet;
     int steps;              /* bench: number of steps */
+    int checkpoint_every;   /* write DIR/checkpoint.bin every N steps (0: never) */
+    int resume;             /* continue the run of out_dir from its checkpoint */
     /* physics (SPEC section 1), dimensionless */
     double eta;             /* 1/396 */
     double slip_length;     /* l_s = 1e-5 */
@@ -56,6 +58,9 @@ typedef struct ds_params {
     double poisson;         /* nu = 0.49 */
     double n_lens;          /* 1.46 */
 } ds_params;
+
+/* Default --t-end: a run goes on until equilibrium, at most this long (tau0). */
+#define T_END_CAP 50.0
 
 /* Defaults of SPEC section 1 and 7 for protocol clamped, coarse mesh. */
 void params_defaults(ds_params *p);

@@ -37,6 +37,7 @@ typedef struct droplet_sim {
     double *X, *Y;        /* (3nv)^2 */
     double *Cd, *D;       /* 9 per vertex */
     double *F, *work, *u, *ghat, *lambda, *R, *xold, *u1;
+    double *u_good;       /* velocities of the last good step (restored on failure) */
     contact_line_edges ce; /* cap/base triangles along the contact line */
     double *theta_cl, *l_cl, *nu_cl; /* contact angle, length, in-plane normal per cl vertex */
     capillary_stiffness Lcap; /* cotan Laplacian of the cap, for the semi-implicit step */

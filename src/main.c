@@ -5,11 +5,13 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "checkpoint.h"
 #include "common.h"
 #include "params.h"
 #include "protocol.h"
+#include "provenance.h"
 
-#define DS_VERSION "0.1.0"
+#define DS_VERSION DS_RELEASE
 
 /* OpenBLAS's own thread pool (its header is not needed for one call). */
 void openblas_set_num_threads(int);
@@ -28,7 +30,8 @@ static void print_help(FILE *fp)
         "                [--dt DT] [--t-end T] [--t-relax T] [--strain-rate R]\n"
         "                [--scheme implicit|explicit] [--coupling-radius R] [--coupling-line L]\n"
         "                [--sheet implicit|static] [--factor reuse|fresh]\n"
-        "                [--out DIR] [--threads N] [--quiet]\n"
+        "                [--out DIR] [--threads N] [--quiet] [--checkpoint-every N]\n"
+        "  dropsheet run --resume DIR [--threads N] [--quiet]\n"
         "  dropsheet bench --mesh coarse|fine --steps N [--protocol P] [--threads N]\n"
         "  dropsheet --help | --version\n"
         "\n"
@@ -52,7 +55,8 @@ static void print_help(FILE *fp)
         "\n"
         "time integration:\n"
         "  --dt DT          fixed time step, >= 0; 0 = automatic stable step (default %g)\n"
-        "  --t-end T        end time, > 0; the run stops earlier at equilibrium (default %g)\n"
+        "  --t-end T        end time cap, > 0; the run stops earlier at equilibrium\n"
+        "                   (default %g: until equilibrium, stretching included)\n"
         "  --scheme S       implicit (semi-implicit capillary step, default) or explicit\n"
         "  --factor F       reuse (an earlier LU, refined to backward error 1e-12 on the\n"
         "                   current matrix, default) or fresh (dgetrf every solve)\n"
@@ -72,6 +76,9 @@ static void print_help(FILE *fp)
         "  --threads N      OpenMP and OpenBLAS threads, 0..4096; 0 = library default\n"
         "                   (default %d)\n"
         "  --quiet          no progress line; only errors on stderr\n"
+        "  --checkpoint-every N  write DIR/checkpoint.bin every N steps (atomic; 0 never)\n"
+        "  --resume DIR     continue the run in DIR from its checkpoint (same code version\n"
+        "                   and inputs; other options given must agree with it)\n"
         "  --steps N        bench only: number of time steps, >= 1 (default %d)\n"
         "  --help, --version\n"
         "\n"
@@ -128,7 +135,12 @@ int main(int argc, char **argv)
     ds_err err;
     memset(&err, 0, sizeof err);
     params_defaults(&p);
-    int rc = params_parse(&p, argc, argv, &err);
+    int nargc, resume;
+    char **nargv;
+    int rc = checkpoint_args(argc, argv, &nargc, &nargv, &resume, &err);
+    if (rc == DS_OK)
+        rc = params_parse(&p, nargc, nargv, &err);
+    p.resume = resume;
     if (rc == DS_OK) {
         if (p.command == CMD_HELP || p.command == CMD_VERSION) {
             rc = print_info(p.command, &err);
@@ -139,5 +151,6 @@ int main(int argc, char **argv)
     }
     if (rc != DS_OK)
         print_error(&err);
+    checkpoint_args_free(argc, argv, nargv);
     return exit_status(rc);
 }

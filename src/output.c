@@ -67,15 +67,20 @@ int out_file_open(out_file *f, const char *dir, const char *name, ds_err *err)
     memset(f, 0, sizeof *f);
     if (!name[0] || strchr(name, '/'))
         return DS_FAIL(err, DS_EINPUT, "output file name '%s' is not a plain file name", name);
-    DS_TRY(out_mkdir_p(dir, err));
     int a = snprintf(f->final, sizeof f->final, "%s/%s", dir, name);
     int b = snprintf(f->tmp, sizeof f->tmp, "%s/.%s.tmp.%ld", dir, name, (long)getpid());
     if (a < 0 || b < 0 || (size_t)a >= sizeof f->final || (size_t)b >= sizeof f->tmp)
         return DS_FAIL(err, DS_EINPUT, "output path '%s/%s' is too long", dir, name);
+    /* from here on a failure is the system's (a directory removed, too many
+     * open files, disk full) during a run: DS_ENUMERIC, exit status 3 (an
+     * unusable --out is found before the run by out_prepare_dir) */
+    ds_err e = {0};
+    if (out_mkdir_p(dir, &e) != DS_OK)
+        return DS_FAIL(err, DS_ENUMERIC, "cannot write '%s': %s", f->final, e.msg);
     f->fp = fopen(f->tmp, "w");
     if (!f->fp)
-        return DS_FAIL(err, DS_EINPUT, "cannot create '%s' in output directory '%s': %s", name,
-                       dir, strerror(errno));
+        return DS_FAIL(err, DS_ENUMERIC, "cannot create '%s' (as '%s'): %s", f->final, f->tmp,
+                       strerror(errno));
     return DS_OK;
 }
 
@@ -149,7 +154,14 @@ int out_text_write(const char *dir, const char *name, const char *text, ds_err *
 int out_prepare_dir(const char *dir, ds_err *err)
 {
     out_file f;
-    DS_TRY(out_file_open(&f, dir, "probe", err));
+    DS_TRY(out_mkdir_p(dir, err));
+    int rc = out_file_open(&f, dir, "probe", err);
+    if (rc == DS_ENUMERIC && err) { /* before the run: the user's --out is unusable */
+        char why[DS_ERRLEN];
+        memcpy(why, err->msg, sizeof why);
+        return DS_FAIL(err, DS_EINPUT, "output directory '%s' is not writable: %s", dir, why);
+    }
+    DS_TRY(rc);
     out_file_abort(&f);
     return DS_OK;
 }

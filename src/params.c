@@ -35,7 +35,7 @@ void params_defaults(ds_params *p)
     p->amplitude = 0.05;
     p->fine = 0;
     p->dt = 0.0;
-    p->t_end = 1.0;
+    p->t_end = T_END_CAP; /* until equilibrium, under this cap (SPEC section 7) */
     p->t_relax = 0.05;
     p->strain_rate = 1.0;
     strcpy(p->out_dir, "results/run");
@@ -310,6 +310,11 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         DS_TRY(parse_int(o, v, &p->threads, err));
         return check_range(o, v, p->threads >= 0 && p->threads <= THREADS_MAX,
                            "an integer in [0, 4096] (0 = OpenMP default)", err);
+    }
+    if (strcmp(o, "--checkpoint-every") == 0) {
+        DS_TRY(parse_int(o, v, &p->checkpoint_every, err));
+        return check_range(o, v, p->checkpoint_every >= 0, "an integer >= 0 (steps; 0 = never)",
+                           err);
     }
     if (strcmp(o, "--steps") == 0) {
         if (p->command != CMD_BENCH)

@@ -8,26 +8,40 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "checkpoint.h"
 #include "droplet.h"
 #include "freedrop.h"
 #include "output.h"
 #include "progress.h"
 #include "scene.h"
+#include "sheet.h"
 #include "step.h"
 
-/* Equilibrium (SPEC section 4): no vertex moving along its normal (nor the
- * contact line along its in-plane normal) faster than EQ_SPEED (R0 per tau0)
- * and the free energy changing by less than EQ_DENERGY relative per unit
- * time, over the last step.  Tangential vertex speeds are not tested: the
- * BEM's parasitic tangential currents (~0.05) change no shape. */
+/* Equilibrium (SPEC section 4; docs/model.md "Equilibrium test"), over the
+ * last step, after the protocol's stretching has finished:
+ *  - the shape: the root-mean-square normal speed of the cap, weighted by
+ *    the vertices' areas, below EQ_SPEED (R0 per tau0);
+ *  - the contact line: no vertex of it moving along the line's in-plane
+ *    normal faster than EQ_SPEED;
+ *  - the free energy changing by less than EQ_DENERGY relative per tau0.
+ * Tangential vertex speeds are not tested: the BEM's parasitic tangential
+ * currents (0.05 at 90 deg, 0.15 at 135 deg on the coarse mesh) change no
+ * shape.  The cap's largest vertex normal speed is not tested either: where
+ * the cap is strongly curved, next to the line of a droplet above 120 deg,
+ * the discrete vertex normal is a few degrees off the surface and the
+ * tangential current leaks ~0.045 of itself into it (0.0067 at 135 deg,
+ * steady while the shape is still to 1e-3 deg); it stays in series.csv.
+ * Real shape motion moves the whole cap and shows in the mean square. */
 #define EQ_SPEED 5e-3
 #define EQ_DENERGY 1e-4
-#define N_FRAMES 10 /* VTU frames written over a run, besides the final one */
+#define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
+#define FRAME_SPAN 5.0
 
 /* observable: P_l amplitude (free drop) or mean contact angle in degrees */
 static const char *series_cols[] = {"t",  "energy",     "volume",          "max_speed",
-                                    "pressure", "dt", "observable", "max_normal_speed"};
-enum { NSERIES = 8 };
+                                    "pressure", "dt", "observable", "max_normal_speed",
+                                    "rms_normal_speed", "line_speed"};
+enum { NSERIES = 10 };
 
 /* The sheet with its Cauchy stress (cell data) and vertical displacement
  * (point data); name "sheet_NNNN.vtu". */
@@ -111,7 +125,74 @@ static int load_droplet(const ds_params *p, int substrate, droplet_sim *s, ds_er
     return DS_OK;
 }
 
-/* Relax a droplet scene (free-drop or rigid) until equilibrium or t_end. */
+/* Shape speeds of the last step's velocities s->u (solved at the positions
+ * before it, where s->nu_cl was computed) for the equilibrium test: the
+ * area-weighted rms normal speed of the cap vertices and the largest speed
+ * of the contact line along its in-plane normal.  w: 4 nv doubles. */
+static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, double *line)
+{
+    const mesh *m = &s->drop;
+    double *nrm = w, *A = w + 3 * (size_t)m->nv;
+    mesh_vertex_normals(m, s->xold, nrm);
+    mesh_vertex_areas(m, s->xold, A);
+    double sum = 0, area = 0, vl = 0;
+    for (int i = 0; i < m->nv; i++)
+        if (m->vclass[i] == VTX_CAP || s->substrate == SUBSTRATE_NONE) {
+            const double *v = s->u + 3 * i, *n = nrm + 3 * i;
+            double un = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+            sum += A[i] * un * un;
+            area += A[i];
+        }
+    for (int k = 0; k < m->ncl && s->substrate != SUBSTRATE_NONE; k++) {
+        const double *v = s->u + 3 * m->cl[k], *nu = s->nu_cl + 3 * k;
+        vl = fmax(vl, fabs(v[0] * nu[0] + v[1] * nu[1] + v[2] * nu[2]));
+    }
+    *rms_normal = area > 0 ? sqrt(sum / area) : 0;
+    *line = vl;
+}
+
+/* The outputs of a run, also of a failed one (they hold its last good
+ * state).  Each file is tried even if an earlier one failed (a full disk may
+ * still take the small summary); the first failure is returned. */
+static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, const csv_table *series,
+                         double rate_linear, int converged, double wall, const run_loop *lp,
+                         const char *failure, ds_err *err)
+{
+    ds_err e = {0};
+    int rc = DS_OK, r;
+#define KEEP_FIRST(call)                 \
+    if ((r = (call)) != DS_OK && !rc) { \
+        rc = r;                          \
+        *err = e;                        \
+    }
+    KEEP_FIRST(write_drop_frame(s, p->out_dir, "drop_final.vtu", &e));
+    if (s->sheet) {
+        KEEP_FIRST(write_sheet_frame(s, p->out_dir, "sheet_final.vtu", &e));
+        KEEP_FIRST(scene_write_stress_profile(s, p->out_dir, &e));
+    }
+    if (substrate != SUBSTRATE_NONE)
+        KEEP_FIRST(scene_write_footprint(s, p->out_dir, &e));
+    KEEP_FIRST(csv_table_write(series, p->out_dir, "series.csv", &e));
+    scene_summary sum;
+    scene_measure(s, series, &sum);
+    if (substrate == SUBSTRATE_NONE) {
+        sum.decay_rate = rate_linear;
+        sum.decay_rel_error = rate_linear / sum.decay_rate_theory - 1.0;
+    }
+    sum.converged = converged;
+    sum.wall_s = wall;
+    sum.max_energy_increase = lp->max_de;
+    sum.max_energy_increase_remesh = lp->max_de_remesh;
+    KEEP_FIRST(scene_write_summary(p, s, &sum, failure ? failure : rc ? err->msg : NULL, &e));
+#undef KEEP_FIRST
+    if (!p->quiet && !failure && !rc)
+        scene_print_metrics(p, &sum, stdout);
+    return rc;
+}
+
+/* Relax a droplet scene until equilibrium or t_end (SPEC section 7: without
+ * --t-end, until equilibrium under the cap T_END_CAP); checkpoints every
+ * p->checkpoint_every steps; p->resume continues from the checkpoint. */
 static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
 {
     DS_TRY(out_prepare_dir(p->out_dir, err));
@@ -133,20 +214,36 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         if (3.0 / st < t_end)
             t_end = 3.0 / st;
     }
+    /* no equilibrium before the protocol has finished stretching the sheet */
+    double t_settled = substrate == SUBSTRATE_SHEET ? sheet_strain_end(p) : 0.0;
+    double frame_dt = fmin(t_end, FRAME_SPAN) / N_FRAMES;
     csv_table *series = csv_table_new(NSERIES, series_cols);
-    if (!series) {
+    double *w = malloc(sizeof(double) * 4 * (size_t)s.drop.nv);
+    if (!series || !w) {
+        csv_table_free(series);
+        free(w);
         droplet_sim_free(&s);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     }
+    run_loop lp = {0};
+    int rc = DS_OK, converged = 0;
+    if (p->resume) {
+        rc = checkpoint_read(p, &s, series, &lp, err);
+    } else {
+        lp.e_prev = droplet_free_energy(&s.drop, s.x, s.cos_theta_eq, NULL, NULL);
+        s.energy = lp.e_prev;
+        s.volume = mesh_volume(&s.drop, s.x);
+        lp.next_frame = frame_dt;
+        rc = write_frames(&s, p->out_dir, lp.frame++, err);
+    }
+    if (rc != DS_OK) {
+        csv_table_free(series);
+        free(w);
+        droplet_sim_free(&s);
+        return rc;
+    }
     progress pr;
-    progress_init(&pr, p->quiet, 0.0, t_end);
-    int rc = DS_OK, converged = 0, frame = 0;
-    double e_prev = droplet_free_energy(&s.drop, s.x, s.cos_theta_eq, NULL, NULL);
-    s.energy = e_prev;
-    s.volume = mesh_volume(&s.drop, s.x);
-    rc = write_frames(&s, p->out_dir, frame++, err);
-    double next_frame = t_end / N_FRAMES;
-    double max_de = 0, max_de_remesh = 0; /* largest energy increase in one step */
+    progress_init(&pr, p->quiet, s.t, t_end);
     while (rc == DS_OK && s.t < t_end * (1 - 1e-12)) {
         double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
         if (s.t + dt > t_end)
@@ -154,58 +251,45 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         rc = droplet_sim_step(&s, dt, err);
         if (rc != DS_OK)
             break;
+        double vn_rms = 0, v_line = 0;
+        shape_speeds(&s, w, &vn_rms, &v_line);
         double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
-                               s.max_shape_speed};
+                               s.max_shape_speed, vn_rms, v_line};
         rc = csv_table_add_row(series, row, err);
         /* redistribution steps change the discrete area at O(h^2): kept apart */
         int remeshed = s.remeshed_last;
-        double de = s.energy - e_prev;
-        if (remeshed && de > max_de_remesh)
-            max_de_remesh = de;
-        if (!remeshed && de > max_de)
-            max_de = de;
-        double de_rate = fabs(s.energy - e_prev) / (fabs(s.energy) * dt);
-        e_prev = s.energy;
+        double de = s.energy - lp.e_prev;
+        if (remeshed && de > lp.max_de_remesh)
+            lp.max_de_remesh = de;
+        if (!remeshed && de > lp.max_de)
+            lp.max_de = de;
+        double de_rate = fabs(s.energy - lp.e_prev) / (fabs(s.energy) * dt);
+        lp.e_prev = s.energy;
         progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
-        if (rc == DS_OK && s.t >= next_frame) {
-            rc = write_frames(&s, p->out_dir, frame++, err);
-            next_frame += t_end / N_FRAMES;
+        if (rc == DS_OK && s.t >= lp.next_frame) {
+            rc = write_frames(&s, p->out_dir, lp.frame++, err);
+            lp.next_frame += frame_dt;
         }
-        if (substrate != SUBSTRATE_NONE && s.max_shape_speed < EQ_SPEED && de_rate < EQ_DENERGY) {
+        if (substrate != SUBSTRATE_NONE && s.t >= t_settled && vn_rms < EQ_SPEED &&
+            v_line < EQ_SPEED && de_rate < EQ_DENERGY) {
             converged = 1;
             break;
+        }
+        if (rc == DS_OK && p->checkpoint_every > 0 && s.steps % p->checkpoint_every == 0) {
+            lp.wall_before += omp_get_wtime() - wall0;
+            wall0 = omp_get_wtime();
+            rc = checkpoint_write(p, &s, series, &lp, err);
         }
     }
     progress_finish(&pr, s.steps, s.t, s.energy, s.max_speed);
     int failed = rc;
     ds_err ferr = *err;
-    /* Outputs are written for a failed run too: they hold the last good state. */
     ds_err werr = {0};
-    int wrc = write_drop_frame(&s, p->out_dir, "drop_final.vtu", &werr);
-    if (wrc == DS_OK && s.sheet)
-        wrc = write_sheet_frame(&s, p->out_dir, "sheet_final.vtu", &werr);
-    if (wrc == DS_OK && s.sheet)
-        wrc = scene_write_stress_profile(&s, p->out_dir, &werr);
-    if (wrc == DS_OK && substrate != SUBSTRATE_NONE)
-        wrc = scene_write_footprint(&s, p->out_dir, &werr);
-    if (wrc == DS_OK)
-        wrc = csv_table_write(series, p->out_dir, "series.csv", &werr);
-    if (wrc == DS_OK) {
-        scene_summary sum;
-        scene_measure(&s, series, &sum);
-        if (substrate == SUBSTRATE_NONE) {
-            sum.decay_rate = rate_linear;
-            sum.decay_rel_error = rate_linear / sum.decay_rate_theory - 1.0;
-        }
-        sum.converged = converged;
-        sum.wall_s = omp_get_wtime() - wall0;
-        sum.max_energy_increase = max_de;
-        sum.max_energy_increase_remesh = max_de_remesh;
-        wrc = scene_write_summary(p, &s, &sum, failed ? ferr.msg : NULL, &werr);
-        if (wrc == DS_OK && !p->quiet && !failed)
-            scene_print_metrics(p, &sum, stdout);
-    }
+    int wrc = write_outputs(p, &s, substrate, series, rate_linear, converged,
+                            lp.wall_before + omp_get_wtime() - wall0, &lp,
+                            failed ? ferr.msg : NULL, &werr);
     csv_table_free(series);
+    free(w);
     droplet_sim_free(&s);
     if (failed) {
         *err = ferr;

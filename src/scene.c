@@ -1,5 +1,6 @@
 /* scene.c -- measurements, summary.json and the benchmark report. */
 #include "scene.h"
+#include "provenance.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -227,6 +228,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_str(&j, "protocol", params_protocol_name(p->protocol));
     out_json_inputs(&j, p, "inputs");
     out_json_str(&j, "drop_mesh", p->drop_mesh);
+    provenance_json(&j);
     out_json_int(&j, "drop_vertices", s->drop.nv);
     out_json_bool(&j, "converged", sum->converged);
     out_json_str(&j, "status", failure ? "numerical failure" : "ok");

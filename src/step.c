@@ -72,8 +72,9 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
     s->R = malloc(sizeof(double) * 6 * n);
     s->xold = malloc(sizeof(double) * n);
     s->u1 = malloc(sizeof(double) * n);
+    s->u_good = calloc(n, sizeof(double));
     if (!s->x || !s->X || !s->Y || !s->Cd || !s->D || !s->F || !s->work || !s->u || !s->ghat ||
-        !s->lambda || !s->R || !s->xold || !s->u1) {
+        !s->lambda || !s->R || !s->xold || !s->u1 || !s->u_good) {
         droplet_sim_free(s);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory for a droplet of %d vertices", nv);
     }
@@ -135,6 +136,7 @@ void droplet_sim_free(droplet_sim *s)
     free(s->R);
     free(s->xold);
     free(s->u1);
+    free(s->u_good);
     capillary_stiffness_free(&s->Lcap);
     if (s->sheet) {
         sheet_sim_free(s->sheet);
@@ -407,6 +409,11 @@ static void project_volume(droplet_sim *s)
 static int check_state(droplet_sim *s, const double *xold, ds_err *err)
 {
     const mesh *m = &s->drop;
+    /* the sheet first: a sheet gone wrong takes the base with it */
+    for (int k = 0; s->sheet && k < 3 * s->sheet->nv; k++)
+        if (!isfinite(s->sheet->x[k]))
+            return DS_FAIL(err, DS_ENUMERIC, "non-finite sheet position (vertex %d) at t=%.6g "
+                           "(step %ld)", k / 3, s->t, s->steps);
     for (int k = 0; k < 3 * m->nv; k++)
         if (!isfinite(s->x[k]))
             return DS_FAIL(err, DS_ENUMERIC, "non-finite vertex position at t=%.6g (step %ld)",
@@ -490,6 +497,16 @@ static int sheet_advance(droplet_sim *s, ds_err *err)
                    SHEET_SUB_MAX, why);
 }
 
+/* Test hook (tests/sheet_failure.sh): with DS_FAULT_SHEET_NAN_STEP=k in the
+ * environment the sheet step of step k puts a NaN into the sheet under the
+ * droplet's first base vertex, a failure found only after the sheet moved. */
+static void inject_sheet_fault(droplet_sim *s)
+{
+    const char *v = getenv("DS_FAULT_SHEET_NAN_STEP");
+    if (v && atol(v) == s->steps + 1 && s->contact.nbase > 0)
+        s->sheet->x[3 * s->sheet->m.tri[3 * s->contact.tri[0]] + 2] = NAN;
+}
+
 /* The sheet under the droplet: locate the moved base vertices on the sheet,
  * hand the forces of the wetted interface (capillary forces plus pressure,
  * F_i + p0 grad_i V: at equilibrium exactly the reaction to the contact
@@ -513,9 +530,51 @@ static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
             s->fsheet[k] *= ramp;
     memcpy(s->xsheet_old, sh->x, sizeof(double) * 3 * (size_t)sh->nv);
     DS_TRY(sheet_advance(s, err));
+    inject_sheet_fault(s);
     sheet_contact_follow(&s->contact, &sh->m, s->xsheet_old, sh->x, s->x);
     sheet_energy_forces(sh, sh->x, s->fsheet, &s->sheet_energy);
     return DS_OK;
+}
+
+/* What a failed step must put back besides the droplet's positions, so that
+ * every output of a failed run (summary, series, droplet and sheet VTU)
+ * describes the last good state: the velocities and diagnostics of the last
+ * good step and the sheet (positions, strain, energy). */
+typedef struct step_good {
+    double max_speed, pressure, rcond, dt_last, max_shape_speed;
+    double sheet_energy, sheet_strain;
+    int sheet_iterations, sheet_substeps, remeshed_last, n_remesh;
+} step_good;
+
+static void keep_good(const droplet_sim *s, step_good *g)
+{
+    *g = (step_good){s->max_speed, s->pressure, s->rcond, s->dt_last, s->max_shape_speed,
+                     s->sheet_energy, s->sheet ? s->sheet->strain : 0.0,
+                     s->sheet_iterations, s->sheet_substeps, s->remeshed_last, s->n_remesh};
+    memcpy(s->u_good, s->u, sizeof(double) * 3 * (size_t)s->drop.nv);
+}
+
+/* Back to the last good state; sheet_moved: the sheet took its step. */
+static int roll_back(droplet_sim *s, const step_good *g, int sheet_moved, int rc)
+{
+    size_t n = 3 * (size_t)s->drop.nv;
+    memcpy(s->x, s->xold, sizeof(double) * n);
+    memcpy(s->u, s->u_good, sizeof(double) * n);
+    s->max_speed = g->max_speed;
+    s->pressure = g->pressure;
+    s->rcond = g->rcond;
+    s->dt_last = g->dt_last;
+    s->max_shape_speed = g->max_shape_speed;
+    s->sheet_energy = g->sheet_energy;
+    s->sheet_iterations = g->sheet_iterations;
+    s->sheet_substeps = g->sheet_substeps;
+    s->remeshed_last = g->remeshed_last;
+    s->n_remesh = g->n_remesh;
+    if (s->sheet && sheet_moved) {
+        memcpy(s->sheet->x, s->xsheet_old, sizeof(double) * 3 * (size_t)s->sheet->nv);
+        s->sheet->strain = g->sheet_strain;
+    }
+    return rc;
 }
 
 int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
@@ -523,6 +582,8 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
     const mesh *m = &s->drop;
     int n = 3 * m->nv;
     double *xold = s->xold;
+    step_good good;
+    keep_good(s, &good);
     memcpy(xold, s->x, sizeof(double) * (size_t)n);
     int rc = droplet_sim_velocities(s, dt, err);
     if (rc == DS_OK && s->heun) {
@@ -535,10 +596,8 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
         for (int k = 0; k < n; k++)
             s->u[k] = 0.5 * (s->u[k] + s->u1[k]);
     }
-    if (rc != DS_OK) {
-        memcpy(s->x, xold, sizeof(double) * (size_t)n);
-        return rc;
-    }
+    if (rc != DS_OK)
+        return roll_back(s, &good, 0, rc);
     double t0 = omp_get_wtime();
     s->dt_last = dt;
     for (int k = 0; k < n; k++)
@@ -558,20 +617,18 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
     }
     if (s->sheet) {
         double ts = omp_get_wtime();
+        /* the sheet's last good state, whatever part of its step fails */
+        memcpy(s->xsheet_old, s->sheet->x, sizeof(double) * 3 * (size_t)s->sheet->nv);
         rc = sheet_follow_droplet(s, err);
         s->t_sheet += omp_get_wtime() - ts;
-        if (rc != DS_OK) {
-            memcpy(s->x, xold, sizeof(double) * (size_t)n);
-            return rc;
-        }
+        if (rc != DS_OK)
+            return roll_back(s, &good, 1, rc);
     }
     project_volume(s);
     s->dt_last = dt;
     rc = check_state(s, xold, err);
-    if (rc != DS_OK) {
-        memcpy(s->x, xold, sizeof(double) * (size_t)n); /* keep the last good state */
-        return rc;
-    }
+    if (rc != DS_OK)
+        return roll_back(s, &good, 1, rc);
     s->t += dt;
     s->steps++;
     s->volume = mesh_volume(m, s->x);

@@ -341,7 +341,17 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
         if (info < 0)
             return DS_FAIL(err, DS_ENUMERIC, "dgetrf argument %d invalid", (int)-info);
         double rcond = 0;
-        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, F, n, anorm, &rcond);
+        /* work arrays at a fixed 64-byte alignment: OpenBLAS's vector
+         * kernels round by alignment, and the estimate must not depend on
+         * where the heap happens to put them (a resumed run, checkpoint.h) */
+        size_t wn = ((4 * (size_t)n * sizeof(double) + 63) / 64) * 64;
+        double *cw = aligned_alloc(64, wn + (((size_t)n * sizeof(lapack_int) + 63) / 64) * 64);
+        if (cw)
+            LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, F, n, anorm, &rcond, cw,
+                                (lapack_int *)((char *)cw + wn));
+        else
+            LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, F, n, anorm, &rcond);
+        free(cw);
         s->rcond = rcond;
         memcpy(s->sol, s->b, sizeof(double) * (size_t)n);
         info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'T', n, 1, F, n, piv, s->sol, n);

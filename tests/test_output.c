@@ -420,7 +420,10 @@ static void unwritable_dir_fails_cleanly(const char *dir)
     char sub[4096];
     snprintf(sub, sizeof sub, "%s/blocker/run", dir);
     rc = rc == DS_OK ? out_text_write(sub, "summary.json", "{}\n", &err) : -1;
-    check(rc == DS_EINPUT && !exists(sub, "summary.json"), "unwritable_dir_fails_cleanly",
+    /* during a run that is a run-time failure (exit 3); before it, out_prepare_dir: 2 */
+    check(rc == DS_ENUMERIC && !exists(sub, "summary.json") && strstr(err.msg, "summary.json") &&
+              strstr(err.msg, "Not a directory"),
+          "unwritable_dir_fails_cleanly",
           "rc %d: %s", rc, err.msg);
     rc = out_prepare_dir(sub, &err);
     check(rc == DS_EINPUT, "prepare_dir_rejects", "rc %d: %s", rc, err.msg);

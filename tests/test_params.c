@@ -154,7 +154,7 @@ static void defaults_match_spec(void)
           p.slip_length, p.log_zeta_ls, p.xi_sh, p.young, p.poisson, p.n_lens);
     check(p.theta_eq_deg == 90.0 && p.thickness == 0.02 && p.strain == 0.0 &&
               p.lateral == LATERAL_CLAMPED && p.tension == 2.0 && p.mode_l == 2 &&
-              p.amplitude == 0.05 && p.fine == 0 && p.dt == 0.0 && p.t_end == 1.0 &&
+              p.amplitude == 0.05 && p.fine == 0 && p.dt == 0.0 && p.t_end == T_END_CAP &&
               p.t_relax == 0.05 && strcmp(p.out_dir, "results/run") == 0 && p.threads == 0 &&
               p.steps == 10,
           "run_defaults", "theta %g d %g T %g l %d A %g t_end %g t_relax %g out %s", p.theta_eq_deg,

@@ -1,0 +1,61 @@
+#!/bin/sh
+# Checkpoint and resume (include/checkpoint.h): a run killed with SIGKILL in
+# the middle of a step and resumed from its last checkpoint ends with the
+# same summary.json, series.csv and final shape as the same run left alone:
+# bitwise, with the thread count fixed (--threads 1), except the wall-time
+# fields wall_s and time_per_step_s.  Both runs write into the same path
+# (the reference is moved away), so inputs.out_dir agrees too.  Then the
+# refusals: a resume with other inputs, or from a checkpoint of another code
+# version, exits with status 2 and one line.
+bin=${DROPSHEET:-./bin/dropsheet}
+tmp=$(mktemp -d)
+pid=
+trap '[ -n "$pid" ] && kill -9 $pid 2>/dev/null; rm -rf "$tmp"' EXIT
+args="run --protocol rigid --theta-eq 60 --mesh coarse --t-end 0.15 --threads 1 --quiet"
+"$bin" $args --out "$tmp/run" || echo "FAIL resume_reference_run: exit status $?"
+mv "$tmp/run" "$tmp/ref"
+
+"$bin" $args --checkpoint-every 5 --out "$tmp/run" &
+pid=$!
+n=0
+while [ $n -lt 600 ] && [ ! -f "$tmp/run/checkpoint.bin" ] && kill -0 $pid 2>/dev/null; do
+  sleep 0.1; n=$((n + 1))
+done
+sleep 0.3 # into the middle of a later step
+ck=$(grep -a -m 1 '^state ' "$tmp/run/checkpoint.bin" 2>/dev/null)
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+rc=$?
+pid=
+ck_after=$(grep -a -m 1 '^state ' "$tmp/run/checkpoint.bin" 2>/dev/null)
+[ $rc -eq 137 ] && [ ! -f "$tmp/run/summary.json" ] && [ -n "$ck_after" ] && ok=PASS || ok=FAIL
+echo "$ok resume_killed_mid_run: exit $rc (137 = SIGKILL), no summary yet, checkpoint '$ck_after' (seen before the kill: '$ck')"
+
+"$bin" run --resume "$tmp/run" 2> "$tmp/err"
+rc=$?
+for f in summary.json series.csv drop_final.vtu footprint.csv; do
+  [ -f "$tmp/run/$f" ] || echo "FAIL resume_output_$f: the resumed run wrote no $f"
+done
+grep -v '"wall_s"\|"time_per_step_s"' "$tmp/ref/summary.json" > "$tmp/a"
+grep -v '"wall_s"\|"time_per_step_s"' "$tmp/run/summary.json" > "$tmp/b" 2>/dev/null
+nd=$(diff "$tmp/a" "$tmp/b" | grep -c '^[<>]')
+same=0
+for f in series.csv drop_final.vtu footprint.csv; do cmp -s "$tmp/ref/$f" "$tmp/run/$f" && same=$((same + 1)); done
+steps=$(sed -n 's/.*"steps": *\([0-9]*\).*/\1/p' "$tmp/run/summary.json" | head -1)
+[ $rc -eq 0 ] && [ "$nd" -eq 0 ] && [ $same -eq 3 ] && ok=PASS || ok=FAIL
+echo "$ok resume_same_result_bitwise: resume exit $rc, summary.json: $nd lines differ from the uninterrupted run (of $(wc -l < "$tmp/a"); wall_s, time_per_step_s left out), $same of 3 of series.csv, drop_final.vtu, footprint.csv identical, $steps steps $(head -n 1 "$tmp/err")$([ "$nd" -gt 0 ] && diff "$tmp/a" "$tmp/b" | grep "^[<>]" | head -4 | tr "\n" " ")"
+
+refuses() { # name args...
+  name=$1; shift
+  "$bin" "$@" > /dev/null 2> "$tmp/err"
+  rc=$?
+  [ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err")" -eq 1 ] && ok=PASS || ok=FAIL
+  echo "$ok resume_refuses_$name: exit $rc: $(head -n 1 "$tmp/err")"
+}
+refuses other_inputs run --resume "$tmp/run" --theta-eq 70
+mkdir -p "$tmp/old"
+sed '2s/^version .*/version 0.0.9+0123456789ab/' "$tmp/run/checkpoint.bin" > "$tmp/old/checkpoint.bin"
+refuses other_version run --resume "$tmp/old"
+head -c 4000 "$tmp/run/checkpoint.bin" > "$tmp/old/checkpoint.bin"
+refuses damaged run --resume "$tmp/old"
+refuses missing run --resume "$tmp/none"
