@@ -6,6 +6,7 @@
 #   make asan       the test suite under AddressSanitizer + UBSan
 #   make bench      hyperfine benchmarks -> results/bench/
 #   make validate   long validations (convergence studies)
+#   make fuzz       libFuzzer on the mesh reader and the option parser (FUZZ_TIME=60 s each)
 #   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
 #   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / figures
 #                                                   studies and figures -> results/
@@ -154,4 +155,5 @@ meshes:
 	@sh meshes/generate.sh
 
 clean:
-	rm -rf build build-asan bin
+	rm -rf build build-asan build-fuzz bin
+include fuzz/fuzz.mk

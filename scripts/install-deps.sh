@@ -1,6 +1,6 @@
 #!/bin/sh
 # Install the Debian packages dropsheet needs, if any are missing.
-# Usage: scripts/install-deps.sh [build|bench|meshes|all]
+# Usage: scripts/install-deps.sh [build|bench|meshes|fuzz|all]
 #   build   compiler, OpenMP-built OpenBLAS, LAPACKE (make, make run, make test)
 #   bench   + hyperfine, gnuplot (make bench, make figures)
 #   meshes  + gmsh (make meshes; running never needs gmsh)
@@ -11,8 +11,9 @@ case "$what" in
   build) ;;
   bench) pkgs="$pkgs hyperfine gnuplot-nox" ;;
   meshes) pkgs="$pkgs gmsh" ;;
+  fuzz) pkgs="$pkgs clang libclang-rt-14-dev" ;;
   all) pkgs="$pkgs hyperfine gnuplot-nox gmsh" ;;
-  *) echo "install-deps: unknown set '$what' (build|bench|meshes|all)" >&2; exit 2 ;;
+  *) echo "install-deps: unknown set '$what' (build|bench|meshes|fuzz|all)" >&2; exit 2 ;;
 esac
 missing=""
 for p in $pkgs; do

@@ -17,31 +17,38 @@
 #include "sheet.h"
 #include "step.h"
 
-/* Equilibrium (SPEC section 4; docs/model.md "Equilibrium test"), over the
- * last step, after the protocol's stretching has finished:
- *  - the shape: the root-mean-square normal speed of the cap, weighted by
- *    the vertices' areas, below EQ_SPEED (R0 per tau0);
- *  - the contact line: no vertex of it moving along the line's in-plane
- *    normal faster than EQ_SPEED;
- *  - the free energy changing by less than EQ_DENERGY relative per tau0.
- * Tangential vertex speeds are not tested: the BEM's parasitic tangential
- * currents (0.05 at 90 deg, 0.15 at 135 deg on the coarse mesh) change no
- * shape.  The cap's largest vertex normal speed is not tested either: where
- * the cap is strongly curved, next to the line of a droplet above 120 deg,
- * the discrete vertex normal is a few degrees off the surface and the
- * tangential current leaks ~0.045 of itself into it (0.0067 at 135 deg,
- * steady while the shape is still to 1e-3 deg); it stays in series.csv.
- * Real shape motion moves the whole cap and shows in the mean square. */
+/* Equilibrium (SPEC section 4; docs/model.md "Equilibrium test"), after the
+ * protocol's stretching has finished, over the last EQ_WINDOW of the run:
+ *  - the free energy: net change below EQ_DENERGY relative per tau0;
+ *  - the shape: the cap's normal speed (area-weighted rms over its vertices),
+ *    averaged over the window, below EQ_SPEED (R0 per tau0);
+ *  - the contact line: its mean radius and its centroid moved by less than
+ *    EQ_SPEED * EQ_WINDOW.
+ * Why over a window and not the last step: at large angles the BEM's
+ * parasitic tangential current (vertex speeds 0.15 at 135 deg, coarse)
+ * degrades the triangles next to the line within ~8 steps, the tangential
+ * redistribution restores them and raises the discrete energy by ~9e-5,
+ * and the flow relaxes that again: a limit cycle of the mesh, not of the
+ * shape (mean contact angle still to 1e-3 deg).  Step by step it shows as
+ * energy rates of 4e-4 and line speeds of 0.006 going up and down; over a
+ * window of several cycles it cancels, while a real motion of speed v moves
+ * the line or the cap by v * EQ_WINDOW and stays visible.  Tangential speeds
+ * are not tested (they change no shape); the largest vertex normal speed is
+ * not either: next to the line above 120 deg the discrete normal is a few
+ * degrees off the surface and the tangential current leaks ~4 % of itself
+ * into it (0.0067 at 135 deg); it stays in series.csv. */
 #define EQ_SPEED 5e-3
 #define EQ_DENERGY 1e-4
+#define EQ_WINDOW 0.1
 #define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
 #define FRAME_SPAN 5.0
 
 /* observable: P_l amplitude (free drop) or mean contact angle in degrees */
 static const char *series_cols[] = {"t",  "energy",     "volume",          "max_speed",
                                     "pressure", "dt", "observable", "max_normal_speed",
-                                    "rms_normal_speed", "line_speed"};
-enum { NSERIES = 10 };
+                                    "rms_normal_speed", "line_speed", "line_radius",
+                                    "line_cx", "line_cy"};
+enum { NSERIES = 13, COL_T = 0, COL_E = 1, COL_DT = 5, COL_RMS = 8, COL_LR = 10 };
 
 /* The sheet with its Cauchy stress (cell data) and vertical displacement
  * (point data); name "sheet_NNNN.vtu". */
@@ -151,6 +158,50 @@ static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, do
     *line = vl;
 }
 
+/* Mean radius of the contact line about its centroid (cx, cy). */
+static void line_geometry(const droplet_sim *s, double *r, double *cx, double *cy)
+{
+    const mesh *m = &s->drop;
+    double x = 0, y = 0, rr = 0;
+    for (int k = 0; k < m->ncl; k++) {
+        x += s->x[3 * m->cl[k]];
+        y += s->x[3 * m->cl[k] + 1];
+    }
+    x /= m->ncl > 0 ? m->ncl : 1;
+    y /= m->ncl > 0 ? m->ncl : 1;
+    for (int k = 0; k < m->ncl; k++)
+        rr += hypot(s->x[3 * m->cl[k]] - x, s->x[3 * m->cl[k] + 1] - y);
+    *r = m->ncl > 0 ? rr / m->ncl : 0;
+    *cx = x;
+    *cy = y;
+}
+
+/* The equilibrium test above, on the series of the run (from t_settled). */
+static int at_equilibrium(const csv_table *t, double t_settled)
+{
+    if (t->nrow < 2)
+        return 0;
+    size_t last = t->nrow - 1;
+    double t1 = csv_table_get(t, last, COL_T);
+    if (t1 - EQ_WINDOW < t_settled)
+        return 0;
+    size_t i = last;
+    double rms = 0;
+    while (i > 0 && csv_table_get(t, i, COL_T) > t1 - EQ_WINDOW) {
+        rms += csv_table_get(t, i, COL_RMS) * csv_table_get(t, i, COL_DT);
+        i--;
+    }
+    double w = t1 - csv_table_get(t, i, COL_T); /* >= EQ_WINDOW unless the run is young */
+    if (w < EQ_WINDOW * (1 - 1e-9))
+        return 0;
+    double e1 = csv_table_get(t, last, COL_E), e0 = csv_table_get(t, i, COL_E);
+    double dr = fabs(csv_table_get(t, last, COL_LR) - csv_table_get(t, i, COL_LR));
+    double dc = hypot(csv_table_get(t, last, COL_LR + 1) - csv_table_get(t, i, COL_LR + 1),
+                      csv_table_get(t, last, COL_LR + 2) - csv_table_get(t, i, COL_LR + 2));
+    return fabs(e1 - e0) < EQ_DENERGY * fabs(e1) * w && rms < EQ_SPEED * w &&
+           dr < EQ_SPEED * w && dc < EQ_SPEED * w;
+}
+
 /* The outputs of a run, also of a failed one (they hold its last good
  * state).  Each file is tried even if an earlier one failed (a full disk may
  * still take the small summary); the first failure is returned. */
@@ -251,10 +302,11 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         rc = droplet_sim_step(&s, dt, err);
         if (rc != DS_OK)
             break;
-        double vn_rms = 0, v_line = 0;
+        double vn_rms = 0, v_line = 0, lr = 0, lx = 0, ly = 0;
         shape_speeds(&s, w, &vn_rms, &v_line);
+        line_geometry(&s, &lr, &lx, &ly);
         double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
-                               s.max_shape_speed, vn_rms, v_line};
+                               s.max_shape_speed, vn_rms, v_line, lr, lx, ly};
         rc = csv_table_add_row(series, row, err);
         /* redistribution steps change the discrete area at O(h^2): kept apart */
         int remeshed = s.remeshed_last;
@@ -263,15 +315,13 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
             lp.max_de_remesh = de;
         if (!remeshed && de > lp.max_de)
             lp.max_de = de;
-        double de_rate = fabs(s.energy - lp.e_prev) / (fabs(s.energy) * dt);
         lp.e_prev = s.energy;
         progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
         if (rc == DS_OK && s.t >= lp.next_frame) {
             rc = write_frames(&s, p->out_dir, lp.frame++, err);
             lp.next_frame += frame_dt;
         }
-        if (substrate != SUBSTRATE_NONE && s.t >= t_settled && vn_rms < EQ_SPEED &&
-            v_line < EQ_SPEED && de_rate < EQ_DENERGY) {
+        if (rc == DS_OK && substrate != SUBSTRATE_NONE && at_equilibrium(series, t_settled)) {
             converged = 1;
             break;
         }
