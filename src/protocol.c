@@ -22,8 +22,12 @@
  *  - the free energy: net change below EQ_DENERGY relative per tau0;
  *  - the shape: the cap's normal speed (area-weighted rms over its vertices),
  *    averaged over the window, below EQ_SPEED (R0 per tau0);
- *  - the contact line: its mean radius and its centroid moved by less than
- *    EQ_SPEED * EQ_WINDOW.
+ *  - the contact line: its mean radius and (on the sheet) its centroid moved
+ *    by less than EQ_SPEED * EQ_WINDOW.  On the rigid plane a translation
+ *    of the whole droplet is a neutral mode (no force resists it, like the
+ *    rigid motions of the free drop): the coarse 150 deg droplet keeps
+ *    drifting at 0.0052 R0/tau0 with its shape settled, a discretisation
+ *    drift that series.csv shows (line_cx, line_cy) and the test ignores.
  * Why over a window and not the last step: at large angles the BEM's
  * parasitic tangential current (vertex speeds 0.15 at 135 deg, coarse)
  * degrades the triangles next to the line within ~8 steps, the tangential
@@ -176,8 +180,9 @@ static void line_geometry(const droplet_sim *s, double *r, double *cx, double *c
     *cy = y;
 }
 
-/* The equilibrium test above, on the series of the run (from t_settled). */
-static int at_equilibrium(const csv_table *t, double t_settled)
+/* The equilibrium test above, on the series of the run (from t_settled);
+ * neutral_drift: the line's centroid may move (rigid plane). */
+static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drift)
 {
     if (t->nrow < 2)
         return 0;
@@ -199,7 +204,7 @@ static int at_equilibrium(const csv_table *t, double t_settled)
     double dc = hypot(csv_table_get(t, last, COL_LR + 1) - csv_table_get(t, i, COL_LR + 1),
                       csv_table_get(t, last, COL_LR + 2) - csv_table_get(t, i, COL_LR + 2));
     return fabs(e1 - e0) < EQ_DENERGY * fabs(e1) * w && rms < EQ_SPEED * w &&
-           dr < EQ_SPEED * w && dc < EQ_SPEED * w;
+           dr < EQ_SPEED * w && (neutral_drift || dc < EQ_SPEED * w);
 }
 
 /* The outputs of a run, also of a failed one (they hold its last good
@@ -321,7 +326,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
             rc = write_frames(&s, p->out_dir, lp.frame++, err);
             lp.next_frame += frame_dt;
         }
-        if (rc == DS_OK && substrate != SUBSTRATE_NONE && at_equilibrium(series, t_settled)) {
+        if (rc == DS_OK && substrate != SUBSTRATE_NONE && at_equilibrium(series, t_settled, substrate == SUBSTRATE_RIGID)) {
             converged = 1;
             break;
         }

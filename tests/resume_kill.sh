@@ -59,3 +59,5 @@ refuses other_version run --resume "$tmp/old"
 head -c 4000 "$tmp/run/checkpoint.bin" > "$tmp/old/checkpoint.bin"
 refuses damaged run --resume "$tmp/old"
 refuses missing run --resume "$tmp/none"
+refuses checkpoint_every_negative run --protocol rigid --checkpoint-every -1
+refuses resume_without_dir run --resume

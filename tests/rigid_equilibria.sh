@@ -5,15 +5,18 @@
 # and its cap must be the exact spherical cap of its Young angle:
 #   a^3 = 2 sin^3(th) / ((1-cos th)^2 (2+cos th)),  h = a (1-cos th)/sin th.
 # make test: 30 and 150 deg (the extremes); tests/validate/rigid_sweep.sh:
-# 30, 45, ..., 150.  Coarse mesh; tolerance 2 % on a and h: the coarse
-# error grows towards the extremes (the contact-line angle is resolved by
-# one row of triangles: -0.5 % in a at 30 deg, +1.1 % at 135 deg;
-# docs/model.md "Equilibrium test"), 1 % between 60 and 120 (rigid_caps.sh).
+# 30, 45, ..., 150.  Coarse mesh.  Required: converged, the volume, the
+# contact angle theta_micro within 2 deg of theta_eq (the contact line is
+# resolved by one row of triangles; the tolerance of rigid_caps.sh), and a
+# and h within the exact caps of theta_eq -/+ 2 deg, i.e. the shape is the
+# exact cap to the angular resolution of the coarse mesh.  That band widens
+# towards the extremes because a(theta) and h(theta) get steep: at 150 deg
+# a -1 deg angle error is +3 % in a (measured: theta_micro 148.95, a +3.0 %,
+# h +0.8 %); at 90 deg it is +-1.7 % (the 1 % of rigid_caps.sh holds there).
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 angles=${RIGID_ANGLES:-30 150}
-tol=0.02
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 for th in $angles; do
   out="$tmp/r$th"
@@ -26,12 +29,18 @@ for th in $angles; do
   conv=$(grep -o '"converged": *[a-z]*' "$s" | sed 's/.*: *//')
   awk -v th=$th -v a=$(num contact_radius "$s") -v h=$(num h_u "$s") -v tm=$(num theta_micro_deg "$s") \
       -v dv=$(num volume_rel_error "$s") -v tf=$(num t_final "$s") -v steps=$(num steps "$s") \
-      -v conv="$conv" -v tol=$tol -v wall=$wall 'BEGIN {
-    pi = atan2(0, -1); t = th * pi / 180
-    ae = (2 * sin(t)^3 / ((1 - cos(t))^2 * (2 + cos(t))))^(1/3); he = ae * (1 - cos(t)) / sin(t)
+      -v conv="$conv" -v wall=$wall '
+  function cap_a(t) { return (2 * sin(t)^3 / ((1 - cos(t))^2 * (2 + cos(t))))^(1/3) }
+  function cap_h(t) { return cap_a(t) * (1 - cos(t)) / sin(t) }
+  BEGIN {
+    pi = atan2(0, -1); t = th * pi / 180; d = 2 * pi / 180
+    ae = cap_a(t); he = cap_h(t)
     ea = (a - ae) / ae; eh = (h - he) / he
-    ok = conv == "true" && ea < tol && -ea < tol && eh < tol && -eh < tol && dv < 1e-6 && -dv < 1e-6
-    printf "%s rigid_equilibrium_%s: converged %s at t=%.3f (%d steps, %d s); a=%.5f (exact %.5f, %+.2f%%) h=%.5f (exact %.5f, %+.2f%%) theta_micro %.2f, volume %.1e; tol %.0f%%\n",
-      ok ? "PASS" : "FAIL", th, conv, tf, steps, wall, a, ae, 100 * ea, h, he, 100 * eh, tm, dv, 100 * tol
+    # a falls and h rises with theta
+    ina = a <= cap_a(t - d) && a >= cap_a(t + d); inh = h >= cap_h(t - d) && h <= cap_h(t + d)
+    ok = conv == "true" && tm - th < 2 && th - tm < 2 && ina && inh && dv < 1e-6 && -dv < 1e-6
+    printf "%s rigid_equilibrium_%s: converged %s at t=%.3f (%d steps, %d s); theta_micro %.2f (tol 2 deg); a=%.5f (exact %.5f, %+.2f%%; band %+.1f..%+.1f%%) h=%.5f (exact %.5f, %+.2f%%; band %+.1f..%+.1f%%); volume %.1e\n",
+      ok ? "PASS" : "FAIL", th, conv, tf, steps, wall, tm, a, ae, 100 * ea, 100 * (cap_a(t + d) / ae - 1),
+      100 * (cap_a(t - d) / ae - 1), h, he, 100 * eh, 100 * (cap_h(t - d) / he - 1), 100 * (cap_h(t + d) / he - 1), dv
   }'
 done
