@@ -6,6 +6,7 @@
 #   make asan       the test suite under AddressSanitizer + UBSan
 #   make bench      hyperfine benchmarks -> results/bench/
 #   make validate   long validations (convergence studies)
+#   make fuzz       libFuzzer on the mesh reader and the option parser (FUZZ_TIME=60 s each)
 #   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
 #   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / figures
 #                                                   studies and figures -> results/
@@ -41,6 +42,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
+.PHONY: FORCE
 .PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
         clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study
 .DELETE_ON_ERROR:
@@ -79,6 +81,18 @@ $(BUILD)/bench/bench_lu_model: ALL_CFLAGS += $(KERNEL_CFLAGS)
 $(BUILD)/bench/%: bench/%.c $(LIB) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+# Provenance (src/provenance.c): git commit and compiler flags, rewritten
+# only when they change, so nothing is rebuilt for nothing.
+$(BUILD)/ds_build_info.h: FORCE
+	@mkdir -p $(@D)
+	@c=$$(git describe --always --dirty --abbrev=12 2>/dev/null || echo unknown); \
+	 printf '#define DS_COMMIT "%s"\n#define DS_CFLAGS "%s"\n#define DS_KERNEL_CFLAGS "%s"\n' \
+	   "$$c" '$(subst ",\",$(CC) $(ALL_CFLAGS))' '$(subst ",\",$(KERNEL_CFLAGS))' > $@.new; \
+	 if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
+$(BUILD)/src/provenance.o: $(BUILD)/ds_build_info.h
+$(BUILD)/src/provenance.o: ALL_CFLAGS += -I$(BUILD)
+FORCE:
 
 deps:
 	@sh scripts/install-deps.sh build
@@ -144,4 +158,5 @@ meshes:
 	@sh meshes/generate.sh
 
 clean:
-	rm -rf build build-asan bin
+	rm -rf build build-asan build-fuzz bin
+include fuzz/fuzz.mk

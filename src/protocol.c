@@ -8,26 +8,51 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "checkpoint.h"
 #include "droplet.h"
 #include "freedrop.h"
 #include "output.h"
 #include "progress.h"
 #include "scene.h"
+#include "sheet.h"
 #include "step.h"
 
-/* Equilibrium (SPEC section 4): no vertex moving along its normal (nor the
- * contact line along its in-plane normal) faster than EQ_SPEED (R0 per tau0)
- * and the free energy changing by less than EQ_DENERGY relative per unit
- * time, over the last step.  Tangential vertex speeds are not tested: the
- * BEM's parasitic tangential currents (~0.05) change no shape. */
+/* Equilibrium (SPEC section 4; docs/model.md "Equilibrium test"), after the
+ * protocol's stretching has finished, over the last EQ_WINDOW of the run:
+ *  - the free energy: net change below EQ_DENERGY relative per tau0;
+ *  - the shape: the cap's normal speed (area-weighted rms over its vertices),
+ *    averaged over the window, below EQ_SPEED (R0 per tau0);
+ *  - the contact line: its mean radius and (on the sheet) its centroid moved
+ *    by less than EQ_SPEED * EQ_WINDOW.  On the rigid plane a translation
+ *    of the whole droplet is a neutral mode (no force resists it, like the
+ *    rigid motions of the free drop): the coarse 150 deg droplet keeps
+ *    drifting at 0.0052 R0/tau0 with its shape settled, a discretisation
+ *    drift that series.csv shows (line_cx, line_cy) and the test ignores.
+ * Why over a window and not the last step: at large angles the BEM's
+ * parasitic tangential current (vertex speeds 0.15 at 135 deg, coarse)
+ * degrades the triangles next to the line within ~8 steps, the tangential
+ * redistribution restores them and raises the discrete energy by ~9e-5,
+ * and the flow relaxes that again: a limit cycle of the mesh, not of the
+ * shape (mean contact angle still to 1e-3 deg).  Step by step it shows as
+ * energy rates of 4e-4 and line speeds of 0.006 going up and down; over a
+ * window of several cycles it cancels, while a real motion of speed v moves
+ * the line or the cap by v * EQ_WINDOW and stays visible.  Tangential speeds
+ * are not tested (they change no shape); the largest vertex normal speed is
+ * not either: next to the line above 120 deg the discrete normal is a few
+ * degrees off the surface and the tangential current leaks ~4 % of itself
+ * into it (0.0067 at 135 deg); it stays in series.csv. */
 #define EQ_SPEED 5e-3
 #define EQ_DENERGY 1e-4
-#define N_FRAMES 10 /* VTU frames written over a run, besides the final one */
+#define EQ_WINDOW 0.1
+#define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
+#define FRAME_SPAN 5.0
 
 /* observable: P_l amplitude (free drop) or mean contact angle in degrees */
 static const char *series_cols[] = {"t",  "energy",     "volume",          "max_speed",
-                                    "pressure", "dt", "observable", "max_normal_speed"};
-enum { NSERIES = 8 };
+                                    "pressure", "dt", "observable", "max_normal_speed",
+                                    "rms_normal_speed", "line_speed", "line_radius",
+                                    "line_cx", "line_cy"};
+enum { NSERIES = 13, COL_T = 0, COL_E = 1, COL_DT = 5, COL_RMS = 8, COL_LR = 10 };
 
 /* The sheet with its Cauchy stress (cell data) and vertical displacement
  * (point data); name "sheet_NNNN.vtu". */
@@ -111,7 +136,119 @@ static int load_droplet(const ds_params *p, int substrate, droplet_sim *s, ds_er
     return DS_OK;
 }
 
-/* Relax a droplet scene (free-drop or rigid) until equilibrium or t_end. */
+/* Shape speeds of the last step's velocities s->u (solved at the positions
+ * before it, where s->nu_cl was computed) for the equilibrium test: the
+ * area-weighted rms normal speed of the cap vertices and the largest speed
+ * of the contact line along its in-plane normal.  w: 4 nv doubles. */
+static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, double *line)
+{
+    const mesh *m = &s->drop;
+    double *nrm = w, *A = w + 3 * (size_t)m->nv;
+    mesh_vertex_normals(m, s->xold, nrm);
+    mesh_vertex_areas(m, s->xold, A);
+    double sum = 0, area = 0, vl = 0;
+    for (int i = 0; i < m->nv; i++)
+        if (m->vclass[i] == VTX_CAP || s->substrate == SUBSTRATE_NONE) {
+            const double *v = s->u + 3 * i, *n = nrm + 3 * i;
+            double un = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+            sum += A[i] * un * un;
+            area += A[i];
+        }
+    for (int k = 0; k < m->ncl && s->substrate != SUBSTRATE_NONE; k++) {
+        const double *v = s->u + 3 * m->cl[k], *nu = s->nu_cl + 3 * k;
+        vl = fmax(vl, fabs(v[0] * nu[0] + v[1] * nu[1] + v[2] * nu[2]));
+    }
+    *rms_normal = area > 0 ? sqrt(sum / area) : 0;
+    *line = vl;
+}
+
+/* Mean radius of the contact line about its centroid (cx, cy). */
+static void line_geometry(const droplet_sim *s, double *r, double *cx, double *cy)
+{
+    const mesh *m = &s->drop;
+    double x = 0, y = 0, rr = 0;
+    for (int k = 0; k < m->ncl; k++) {
+        x += s->x[3 * m->cl[k]];
+        y += s->x[3 * m->cl[k] + 1];
+    }
+    x /= m->ncl > 0 ? m->ncl : 1;
+    y /= m->ncl > 0 ? m->ncl : 1;
+    for (int k = 0; k < m->ncl; k++)
+        rr += hypot(s->x[3 * m->cl[k]] - x, s->x[3 * m->cl[k] + 1] - y);
+    *r = m->ncl > 0 ? rr / m->ncl : 0;
+    *cx = x;
+    *cy = y;
+}
+
+/* The equilibrium test above, on the series of the run (from t_settled);
+ * neutral_drift: the line's centroid may move (rigid plane). */
+static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drift)
+{
+    if (t->nrow < 2)
+        return 0;
+    size_t last = t->nrow - 1;
+    double t1 = csv_table_get(t, last, COL_T);
+    if (t1 - EQ_WINDOW < t_settled)
+        return 0;
+    size_t i = last;
+    double rms = 0;
+    while (i > 0 && csv_table_get(t, i, COL_T) > t1 - EQ_WINDOW) {
+        rms += csv_table_get(t, i, COL_RMS) * csv_table_get(t, i, COL_DT);
+        i--;
+    }
+    double w = t1 - csv_table_get(t, i, COL_T); /* >= EQ_WINDOW unless the run is young */
+    if (w < EQ_WINDOW * (1 - 1e-9))
+        return 0;
+    double e1 = csv_table_get(t, last, COL_E), e0 = csv_table_get(t, i, COL_E);
+    double dr = fabs(csv_table_get(t, last, COL_LR) - csv_table_get(t, i, COL_LR));
+    double dc = hypot(csv_table_get(t, last, COL_LR + 1) - csv_table_get(t, i, COL_LR + 1),
+                      csv_table_get(t, last, COL_LR + 2) - csv_table_get(t, i, COL_LR + 2));
+    return fabs(e1 - e0) < EQ_DENERGY * fabs(e1) * w && rms < EQ_SPEED * w &&
+           dr < EQ_SPEED * w && (neutral_drift || dc < EQ_SPEED * w);
+}
+
+/* The outputs of a run, also of a failed one (they hold its last good
+ * state).  Each file is tried even if an earlier one failed (a full disk may
+ * still take the small summary); the first failure is returned. */
+static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, const csv_table *series,
+                         double rate_linear, int converged, double wall, const run_loop *lp,
+                         const char *failure, ds_err *err)
+{
+    ds_err e = {0};
+    int rc = DS_OK, r;
+#define KEEP_FIRST(call)                 \
+    if ((r = (call)) != DS_OK && !rc) { \
+        rc = r;                          \
+        *err = e;                        \
+    }
+    KEEP_FIRST(write_drop_frame(s, p->out_dir, "drop_final.vtu", &e));
+    if (s->sheet) {
+        KEEP_FIRST(write_sheet_frame(s, p->out_dir, "sheet_final.vtu", &e));
+        KEEP_FIRST(scene_write_stress_profile(s, p->out_dir, &e));
+    }
+    if (substrate != SUBSTRATE_NONE)
+        KEEP_FIRST(scene_write_footprint(s, p->out_dir, &e));
+    KEEP_FIRST(csv_table_write(series, p->out_dir, "series.csv", &e));
+    scene_summary sum;
+    scene_measure(s, series, &sum);
+    if (substrate == SUBSTRATE_NONE) {
+        sum.decay_rate = rate_linear;
+        sum.decay_rel_error = rate_linear / sum.decay_rate_theory - 1.0;
+    }
+    sum.converged = converged;
+    sum.wall_s = wall;
+    sum.max_energy_increase = lp->max_de;
+    sum.max_energy_increase_remesh = lp->max_de_remesh;
+    KEEP_FIRST(scene_write_summary(p, s, &sum, failure ? failure : rc ? err->msg : NULL, &e));
+#undef KEEP_FIRST
+    if (!p->quiet && !failure && !rc)
+        scene_print_metrics(p, &sum, stdout);
+    return rc;
+}
+
+/* Relax a droplet scene until equilibrium or t_end (SPEC section 7: without
+ * --t-end, until equilibrium under the cap T_END_CAP); checkpoints every
+ * p->checkpoint_every steps; p->resume continues from the checkpoint. */
 static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
 {
     DS_TRY(out_prepare_dir(p->out_dir, err));
@@ -133,20 +270,36 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         if (3.0 / st < t_end)
             t_end = 3.0 / st;
     }
+    /* no equilibrium before the protocol has finished stretching the sheet */
+    double t_settled = substrate == SUBSTRATE_SHEET ? sheet_strain_end(p) : 0.0;
+    double frame_dt = fmin(t_end, FRAME_SPAN) / N_FRAMES;
     csv_table *series = csv_table_new(NSERIES, series_cols);
-    if (!series) {
+    double *w = malloc(sizeof(double) * 4 * (size_t)s.drop.nv);
+    if (!series || !w) {
+        csv_table_free(series);
+        free(w);
         droplet_sim_free(&s);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     }
+    run_loop lp = {0};
+    int rc = DS_OK, converged = 0;
+    if (p->resume) {
+        rc = checkpoint_read(p, &s, series, &lp, err);
+    } else {
+        lp.e_prev = droplet_free_energy(&s.drop, s.x, s.cos_theta_eq, NULL, NULL);
+        s.energy = lp.e_prev;
+        s.volume = mesh_volume(&s.drop, s.x);
+        lp.next_frame = frame_dt;
+        rc = write_frames(&s, p->out_dir, lp.frame++, err);
+    }
+    if (rc != DS_OK) {
+        csv_table_free(series);
+        free(w);
+        droplet_sim_free(&s);
+        return rc;
+    }
     progress pr;
-    progress_init(&pr, p->quiet, 0.0, t_end);
-    int rc = DS_OK, converged = 0, frame = 0;
-    double e_prev = droplet_free_energy(&s.drop, s.x, s.cos_theta_eq, NULL, NULL);
-    s.energy = e_prev;
-    s.volume = mesh_volume(&s.drop, s.x);
-    rc = write_frames(&s, p->out_dir, frame++, err);
-    double next_frame = t_end / N_FRAMES;
-    double max_de = 0, max_de_remesh = 0; /* largest energy increase in one step */
+    progress_init(&pr, p->quiet, s.t, t_end);
     while (rc == DS_OK && s.t < t_end * (1 - 1e-12)) {
         double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
         if (s.t + dt > t_end)
@@ -154,58 +307,44 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         rc = droplet_sim_step(&s, dt, err);
         if (rc != DS_OK)
             break;
+        double vn_rms = 0, v_line = 0, lr = 0, lx = 0, ly = 0;
+        shape_speeds(&s, w, &vn_rms, &v_line);
+        line_geometry(&s, &lr, &lx, &ly);
         double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
-                               s.max_shape_speed};
+                               s.max_shape_speed, vn_rms, v_line, lr, lx, ly};
         rc = csv_table_add_row(series, row, err);
         /* redistribution steps change the discrete area at O(h^2): kept apart */
         int remeshed = s.remeshed_last;
-        double de = s.energy - e_prev;
-        if (remeshed && de > max_de_remesh)
-            max_de_remesh = de;
-        if (!remeshed && de > max_de)
-            max_de = de;
-        double de_rate = fabs(s.energy - e_prev) / (fabs(s.energy) * dt);
-        e_prev = s.energy;
+        double de = s.energy - lp.e_prev;
+        if (remeshed && de > lp.max_de_remesh)
+            lp.max_de_remesh = de;
+        if (!remeshed && de > lp.max_de)
+            lp.max_de = de;
+        lp.e_prev = s.energy;
         progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
-        if (rc == DS_OK && s.t >= next_frame) {
-            rc = write_frames(&s, p->out_dir, frame++, err);
-            next_frame += t_end / N_FRAMES;
+        if (rc == DS_OK && s.t >= lp.next_frame) {
+            rc = write_frames(&s, p->out_dir, lp.frame++, err);
+            lp.next_frame += frame_dt;
         }
-        if (substrate != SUBSTRATE_NONE && s.max_shape_speed < EQ_SPEED && de_rate < EQ_DENERGY) {
+        if (rc == DS_OK && substrate != SUBSTRATE_NONE && at_equilibrium(series, t_settled, substrate == SUBSTRATE_RIGID)) {
             converged = 1;
             break;
+        }
+        if (rc == DS_OK && p->checkpoint_every > 0 && s.steps % p->checkpoint_every == 0) {
+            lp.wall_before += omp_get_wtime() - wall0;
+            wall0 = omp_get_wtime();
+            rc = checkpoint_write(p, &s, series, &lp, err);
         }
     }
     progress_finish(&pr, s.steps, s.t, s.energy, s.max_speed);
     int failed = rc;
     ds_err ferr = *err;
-    /* Outputs are written for a failed run too: they hold the last good state. */
     ds_err werr = {0};
-    int wrc = write_drop_frame(&s, p->out_dir, "drop_final.vtu", &werr);
-    if (wrc == DS_OK && s.sheet)
-        wrc = write_sheet_frame(&s, p->out_dir, "sheet_final.vtu", &werr);
-    if (wrc == DS_OK && s.sheet)
-        wrc = scene_write_stress_profile(&s, p->out_dir, &werr);
-    if (wrc == DS_OK && substrate != SUBSTRATE_NONE)
-        wrc = scene_write_footprint(&s, p->out_dir, &werr);
-    if (wrc == DS_OK)
-        wrc = csv_table_write(series, p->out_dir, "series.csv", &werr);
-    if (wrc == DS_OK) {
-        scene_summary sum;
-        scene_measure(&s, series, &sum);
-        if (substrate == SUBSTRATE_NONE) {
-            sum.decay_rate = rate_linear;
-            sum.decay_rel_error = rate_linear / sum.decay_rate_theory - 1.0;
-        }
-        sum.converged = converged;
-        sum.wall_s = omp_get_wtime() - wall0;
-        sum.max_energy_increase = max_de;
-        sum.max_energy_increase_remesh = max_de_remesh;
-        wrc = scene_write_summary(p, &s, &sum, failed ? ferr.msg : NULL, &werr);
-        if (wrc == DS_OK && !p->quiet && !failed)
-            scene_print_metrics(p, &sum, stdout);
-    }
+    int wrc = write_outputs(p, &s, substrate, series, rate_linear, converged,
+                            lp.wall_before + omp_get_wtime() - wall0, &lp,
+                            failed ? ferr.msg : NULL, &werr);
     csv_table_free(series);
+    free(w);
     droplet_sim_free(&s);
     if (failed) {
         *err = ferr;

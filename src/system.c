@@ -280,6 +280,8 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
  * |r|_inf <= REFINE_TOL (|K|_inf |x|_inf + |b|_inf), the accuracy of a
  * backward-stable LU of this order (n eps ~ 1e-12 for n ~ 4000). */
 #define REFINE_TOL 1e-12
+/* a fresh double LU in GMRES iterations, per unit of the order (see the cost model) */
+#define ES_COST_LU_PER_N (1.0 / 120)
 static int residual_ok(enhanced_system *s, const double *x, double anorm, double bn,
                        double *rnorm, double *xnorm)
 {
@@ -354,18 +356,16 @@ static double arnoldi(int n, int j, const double *V, double *w, double *h)
 }
 
 /* Flexible GMRES(GM_M) on K x = b, right-preconditioned by the kept
- * factors, from x = 0 into s->sol.  Returns 1 when the true residual
- * passes the backward-error test, 0 when its time passes `budget` seconds
- * or its iterations pass maxit (the break-even against a fresh
- * factorisation: the caller factors), or it breaks down.  The Arnoldi residual estimate (2-norm, >= the inf-norm)
- * is tested against the backward-error bound with |x| of the last
+ * factors, from x = 0 (or the last solution) into s->sol.  Returns 1 when
+ * the true residual passes the backward-error test, 0 when its iterations
+ * pass maxit (the break-even against a fresh factorisation: the caller
+ * factors), or it breaks down.  The Arnoldi residual estimate (2-norm,
+ * >= the inf-norm) is tested against the backward-error bound with |x| of the last
  * solution, then confirmed with the true residual; a miss restarts from x. */
-static int gmres_solve(enhanced_system *s, double anorm, double bn, double budget, int maxit,
-                       int *iters)
+static int gmres_solve(enhanced_system *s, double anorm, double bn, int maxit, int *iters)
 {
     int n = s->n;
     size_t nn = (size_t)n;
-    double t0 = omp_get_wtime();
     double *x = s->sol, *V = s->V, *Z = s->Z, *H = s->H;
     double *cs = H + (size_t)(GM_M + 1) * GM_M, *sn = cs + GM_M + 1, *gv = sn + GM_M + 1;
     *iters = 0;
@@ -380,7 +380,7 @@ static int gmres_solve(enhanced_system *s, double anorm, double bn, double budge
     for (;;) {
         if (*iters > 0 && rinf <= REFINE_TOL * (anorm * xn + bn))
             return 1;
-        if (*iters >= maxit || omp_get_wtime() - t0 > budget)
+        if (*iters >= maxit)
             return 0;
         double beta = cblas_dnrm2(n, s->res, 1);
         if (!(beta < INFINITY) || beta == 0)
@@ -413,8 +413,7 @@ static int gmres_solve(enhanced_system *s, double anorm, double bn, double budge
             gv[j] = cs[j] * gv[j];
             (*iters)++;
             j++;
-            if (fabs(gv[j]) <= target || hn == 0 || *iters >= maxit ||
-                omp_get_wtime() - t0 > budget)
+            if (fabs(gv[j]) <= target || hn == 0 || *iters >= maxit)
                 break;
         }
         /* y = R^-1 gv, x += Z y */
@@ -553,14 +552,23 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     }
     s->last_fresh = 0;
     s->last_iters = 0;
-    if (s->cost_n != n) { /* the cost model's measurements hold for one order */
+    /* Costs are counted, not timed, so that the solver's choices (and with
+     * them every digit of a run) do not depend on the machine's load: a
+     * resumed run repeats an uninterrupted one bitwise (checkpoint.h).  Unit:
+     * one GMRES iteration (a K matvec, two triangular solves, the Arnoldi
+     * step: memory-bound passes over ~2 n^2 numbers).  A fresh double LU
+     * costs ES_COST_LU_PER_N * n of them (2n^3/3 flops at the GEMM rate
+     * against 4n^2 at the matrix-vector rate, which is ~20x lower here:
+     * n/120; measured 0.45 s against 0.01-0.02 s per iteration at n = 4092,
+     * docs/model.md); single-precision factors with their refinement half. */
+    if (s->cost_n != n) {
         s->cost_n = n;
-        s->t_fresh = s->t_iter = INFINITY;
+        s->t_iter = 1;
+        s->t_fresh = fmax(2, ES_COST_LU_PER_N * n * (s->lu_mixed ? 0.5 : 1));
         s->cost_first = 0;
     }
-    /* The cost model (docs/model.md): costs in seconds, a fresh solve t_fresh
-     * and a reusing one (iterations + 1) t_iter, both the least measured at
-     * this order (robust against a loaded machine).  A cycle is a fresh
+    /* The cost model (docs/model.md): a fresh solve costs t_fresh and a
+     * reusing one (iterations + 1) t_iter.  A cycle is a fresh
      * solve and the reusing solves after it; its mean cost per solve falls
      * while the next solve costs less than that mean, so reuse while the
      * predicted next cost (the last, extrapolated linearly; after a fresh
@@ -589,14 +597,10 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     if (try_reuse) {
         if (ensure_gmres(s))
             return DS_FAIL(err, DS_ENUMERIC, "out of memory for GMRES");
-        int it = 0, maxit = s->t_iter < INFINITY ? (int)(s->t_fresh / s->t_iter) - 1 : 1 << 30;
-        /* the time budget only until an iteration has been timed */
-        reused = gmres_solve(s, anorm, bn, s->t_iter < INFINITY ? INFINITY : s->t_fresh, maxit, &it);
-        double el = omp_get_wtime() - t0;
+        int it = 0, maxit = (int)(s->t_fresh / s->t_iter) - 1;
+        reused = gmres_solve(s, anorm, bn, maxit, &it);
         s->last_iters = it;
         s->gmres_iters += it;
-        if (it > 0)
-            s->t_iter = fmin(s->t_iter, el / (it + 1));
         double c = (it + 1) * s->t_iter;
         if (s->cycle_solves == 1)
             s->cost_first = c;
@@ -618,9 +622,7 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
         }
     }
     if (!reused) {
-        double t1 = omp_get_wtime();
         DS_TRY(solve_fresh(s, anorm, err));
-        s->t_fresh = fmin(s->t_fresh, omp_get_wtime() - t1);
         s->cost_cycle = s->t_fresh;
         s->cycle_solves = 1;
         s->last_fresh = 1;
