@@ -281,7 +281,9 @@ int enhanced_system_assemble(enhanced_system *s, int nv, const double *X, const 
  * backward-stable LU of this order (n eps ~ 1e-12 for n ~ 4000). */
 #define REFINE_TOL 1e-12
 /* a fresh double LU in GMRES iterations, per unit of the order (see the cost model) */
-#define ES_COST_LU_PER_N (1.0 / 120)
+#define ES_COST_LU_PER_N (1.0 / 100)
+/* a fresh mixed solve (single LU, two corrections) against a double LU */
+#define ES_COST_MIXED 0.6
 static int residual_ok(enhanced_system *s, const double *x, double anorm, double bn,
                        double *rnorm, double *xnorm)
 {
@@ -558,13 +560,15 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
      * one GMRES iteration (a K matvec, two triangular solves, the Arnoldi
      * step: memory-bound passes over ~2 n^2 numbers).  A fresh double LU
      * costs ES_COST_LU_PER_N * n of them (2n^3/3 flops at the GEMM rate
-     * against 4n^2 at the matrix-vector rate, which is ~20x lower here:
-     * n/120; measured 0.45 s against 0.01-0.02 s per iteration at n = 4092,
-     * docs/model.md); single-precision factors with their refinement half. */
+     * against ~4n^2 at the memory-bound matrix-vector rate, ~15x lower);
+     * single-precision factors with their two corrections ES_COST_MIXED
+     * of that.  Calibrated on the measurements in docs/model.md: a fresh
+     * mixed solve of the coarse K (n = 1037) costs 5-9 iterations, a fresh
+     * LU of the fine K (4092) 0.35-0.45 s against 0.01-0.02 s an iteration. */
     if (s->cost_n != n) {
         s->cost_n = n;
         s->t_iter = 1;
-        s->t_fresh = fmax(2, ES_COST_LU_PER_N * n * (s->lu_mixed ? 0.5 : 1));
+        s->t_fresh = fmax(2, ES_COST_LU_PER_N * n * (s->lu_mixed ? ES_COST_MIXED : 1));
         s->cost_first = 0;
     }
     /* The cost model (docs/model.md): a fresh solve costs t_fresh and a
