@@ -19,12 +19,23 @@ typedef struct sheet_contact {
     int *cell_start, *cell_tri, *cell_fill; /* grid work, kept between calls */
     int cell_cap;       /* capacity of cell_tri */
     /* smooth transfer (rho > 0): moving least squares with a linear basis
-     * and the Wendland C2 kernel of radius rho over the sheet vertices, CSR
-     * per base vertex: sheet vertex, weight, xy gradient of the weight */
+     * and the Wendland C2 kernel over the sheet vertices, CSR per base
+     * vertex: sheet vertex, weight, xy gradient of the weight.  Radii in
+     * LOCAL spacings (sheet_contact_set_radii): a base vertex at p uses the
+     * disc of radius rho max(hs(p), hd), hs(p) the sheet's spacing
+     * interpolated at p, hd the droplet's own base spacing there. */
     double rho;
-    /* contact-line vertices: elliptic support, rho_t along the line and
-     * rho_n across it (rho_t = 0: the disc of radius rho like the rest) */
+    /* contact-line vertices: elliptic support, rho_n hs(p) across the line
+     * and rho_t max(hs(p), hd) along it (rho_t = 0: the disc like the rest) */
     double rho_t, rho_n;
+    double *hs;         /* per sheet vertex: mean xy length of its edges */
+    int nhs;            /* sheet vertices in hs */
+    double *hd;         /* per base vertex: mean length of its base (or, on
+                         * the contact line, its two line) edges, initial mesh */
+    double *reach;      /* per base vertex: largest radius at the last locate */
+    double *hsg;        /* per base vertex: hs(p) and its xy gradient, last locate */
+    double hs_cl_min, hs_cl_max, hd_cl_min; /* sheet spacing under the contact line
+                                             * and the line's own spacing, last locate */
     int *cl_prev, *cl_next; /* per base vertex: its contact-line neighbours, or -1 */
     int *sw_start, *sw_vtx, sw_cap;
     double *sw_w, *sw_dw, *sw_tmp;
@@ -34,7 +45,17 @@ typedef struct sheet_contact {
 } sheet_contact;
 
 int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err);
+
+/* Transfer radii in local spacings (docs/model.md section 8): radius across
+ * the line and on the disc, line along it (0: disc; radius 0: barycentric).
+ * The sheet's local spacing is taken from positions xs (its mesh at rest). */
+int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *xs, double radius,
+                            double line, ds_err *err);
 void sheet_contact_free(sheet_contact *c);
+
+/* Mean spacing of the sheet (hs) under the droplet's contact line at the
+ * last locate: the sheet's resolution where the ridge is. */
+double sheet_spacing_at_line(const sheet_contact *c, const mesh *sheet);
 
 /* Locate every base vertex (its x, y) in the sheet at positions xs.
  * DS_ENUMERIC if a base vertex left the sheet. */
@@ -57,6 +78,13 @@ void sheet_contact_transfer(const sheet_contact *c, const mesh *sheet, const dou
 /* Unit normal of the wetted base at every base vertex, pointing out of the
  * droplet (into the sheet), from the base triangles only (3*nv, entries of
  * non-base vertices untouched). */
+/* Normal of the sheet's own triangles at each base vertex: the sheet's
+ * area-weighted vertex normals interpolated in the triangle below it
+ * (barycentric), unsmoothed by the transfer; contact-line vertices only,
+ * oriented and stored as sheet_contact_normals. */
+void sheet_contact_own_normals(const sheet_contact *c, const mesh *sheet, const double *xs,
+                               double *n);
+
 void base_vertex_normals(const mesh *drop, const double *xd, double *n);
 
 /* Normal of the interpolated sheet surface z(x, y) = sum_k W_k(x, y) z_k

@@ -20,6 +20,18 @@ void droplet_capillary_force(const mesh *m, const double *x, double cos_theta_eq
  * each normalised to unit Euclidean length. */
 void droplet_rigid_modes(int nv, const double *x, double *R);
 
+/* Volume between the triangles and the smooth surface through their
+ * vertices (positive where the surface bulges out): per triangle its area
+ * times the mean of quadratic minus linear interpolant, (1/24) sum over its
+ * edges e of e^T H e, with e^T H e = (n_j - n_i) . (x_j - x_i) from the vertex
+ * normals of its own surface (cap or base).  mesh_volume + this is the
+ * smooth volume to O(h^4) (docs/model.md section 7); n is scratch of 6*nv. */
+double droplet_volume_sag(const mesh *m, const double *x, double *n);
+
+/* mesh_volume + droplet_volume_sag: the droplet's volume on a substrate
+ * (NaN if out of memory). */
+double droplet_volume_smooth(const mesh *m, const double *x);
+
 
 
 /* The cotangent Laplacian L of the area of the triangles carrying tag:

@@ -14,6 +14,7 @@ typedef struct scene_summary {
     double t_final, wall_s, time_per_step_s;
     double h_l, h_u, h, theta_l_deg, theta_u_deg, theta_macro_deg, theta_micro_deg;
     double theta_micro_base_deg; /* against the droplet's wetted base (inner side) */
+    double theta_micro_sheet_deg; /* against the sheet's own triangles (vertex normals) */
     /* sheet next to the line (include/wrinkles.h): most compressive azimuthal
      * mean hoop stress outside the line, ripple amplitude in the annulus
      * a + h < r < a + 5 h, and the verdict */
@@ -40,8 +41,10 @@ double scene_mean_contact_angle(droplet_sim *s);
 /* Length-weighted mean angle (degrees) between the cap and the substrate's
  * own surface at the contact line: the sheet's interpolated surface, the
  * constraint plane of the base vertices (on a rigid plane the same as
- * scene_mean_contact_angle).  Recomputes the base normals in s. */
-double scene_micro_angle_substrate(droplet_sim *s);
+ * scene_mean_contact_angle), or with own != 0 the sheet's own triangles
+ * (their vertex normals interpolated at the line; NaN without a sheet).
+ * Recomputes the base normals in s. */
+double scene_micro_angle_substrate(droplet_sim *s, int own);
 
 /* Fill the summary from the final state and the series (free-drop decay fit).
  * Recomputes the base normals and contact-line buffers in s. */

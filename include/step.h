@@ -59,7 +59,7 @@ typedef struct droplet_sim {
     double *sheet_prox;   /* nv_sheet: xi_sh A / dt of the implicit sheet step */
     double *xsheet_sub;   /* 3 nv_sheet: start of the current sheet sub-step */
     int sheet_substeps;   /* sub-steps the last sheet step needed */
-    double sheet_h;       /* mean edge length of the sheet mesh */
+    double sheet_h;       /* sheet spacing under the contact line at the start */
     double sheet_energy;
     double t_sheet;       /* accumulated seconds in the sheet relaxation */
     int sheet_iterations; /* Newton iterations of the last relaxation */

@@ -35,6 +35,66 @@ int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err)
                 c->cl_next[k] = drop->cl[(q + 1) % drop->ncl];
             }
     }
+    /* the droplet's own spacing at each base vertex, from its initial mesh:
+     * the contact line's two edges on the line, base edges elsewhere */
+    c->hd = calloc((size_t)(c->nbase + 1), sizeof(double));
+    c->reach = calloc((size_t)(c->nbase + 1), sizeof(double));
+    c->hsg = calloc(3 * (size_t)(c->nbase + 1), sizeof(double));
+    int *kof = malloc(sizeof(int) * (size_t)(drop->nv + 1)), *cnt = calloc((size_t)(c->nbase + 1), sizeof(int));
+    if (!c->hd || !c->reach || !c->hsg || !kof || !cnt) {
+        free(kof), free(cnt);
+        sheet_contact_free(c);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    }
+    for (int i = 0; i < drop->nv; i++)
+        kof[i] = -1;
+    for (k = 0; k < c->nbase; k++)
+        kof[c->vtx[k]] = k;
+    for (int e = 0; e < drop->ne; e++) {
+        int a = kof[drop->edge[2 * e]], b = kof[drop->edge[2 * e + 1]];
+        if (a < 0 || b < 0)
+            continue;
+        int online = c->cl_prev[a] >= 0 && c->cl_prev[b] >= 0 &&
+                     (c->cl_prev[a] == c->vtx[b] || c->cl_next[a] == c->vtx[b]);
+        const double *pa = drop->x0 + 3 * c->vtx[a], *pb = drop->x0 + 3 * c->vtx[b];
+        double l = sqrt((pa[0] - pb[0]) * (pa[0] - pb[0]) + (pa[1] - pb[1]) * (pa[1] - pb[1]) +
+                        (pa[2] - pb[2]) * (pa[2] - pb[2]));
+        for (int s2 = 0; s2 < 2; s2++) {
+            int q = s2 ? b : a;
+            if ((c->cl_prev[q] >= 0) != online)
+                continue; /* a line vertex counts only its line edges */
+            c->hd[q] += l;
+            cnt[q]++;
+        }
+    }
+    for (k = 0; k < c->nbase; k++)
+        c->hd[k] = cnt[k] ? c->hd[k] / cnt[k] : 0;
+    free(kof), free(cnt);
+    return DS_OK;
+}
+
+int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *xs, double radius,
+                            double line, ds_err *err)
+{
+    free(c->hs);
+    c->hs = calloc((size_t)sheet->nv + 1, sizeof(double));
+    int *cnt = calloc((size_t)sheet->nv + 1, sizeof(int));
+    if (!c->hs || !cnt) {
+        free(cnt);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    }
+    c->nhs = sheet->nv;
+    for (int e = 0; e < sheet->ne; e++) {
+        int a = sheet->edge[2 * e], b = sheet->edge[2 * e + 1];
+        double l = hypot(xs[3 * a] - xs[3 * b], xs[3 * a + 1] - xs[3 * b + 1]);
+        c->hs[a] += l, c->hs[b] += l;
+        cnt[a]++, cnt[b]++;
+    }
+    for (int v = 0; v < sheet->nv; v++)
+        c->hs[v] = cnt[v] ? c->hs[v] / cnt[v] : 0;
+    free(cnt);
+    c->rho = c->rho_n = radius;
+    c->rho_t = radius > 0 ? line : 0;
     return DS_OK;
 }
 
@@ -56,6 +116,10 @@ void sheet_contact_free(sheet_contact *c)
     free(c->vcell_start);
     free(c->vcell_v);
     free(c->vcell_fill);
+    free(c->hs);
+    free(c->hd);
+    free(c->reach);
+    free(c->hsg);
     memset(c, 0, sizeof *c);
 }
 
@@ -136,8 +200,10 @@ static int build_vertex_grid(sheet_contact *c, const mesh *sh, const double *xs)
 {
     double xmin, xmax, ymin, ymax;
     xy_bounds(sh, xs, &xmin, &xmax, &ymin, &ymax);
-    double span = fmax(xmax - xmin, ymax - ymin);
-    int g = (int)(span / fmax(c->rho, c->rho_t));
+    double span = fmax(xmax - xmin, ymax - ymin), rmax = 0;
+    for (int k = 0; k < c->nbase; k++)
+        rmax = fmax(rmax, c->reach[k]);
+    int g = (int)(span / rmax);
     g = g < 1 ? 1 : (g > 512 ? 512 : g);
     if (g * g > c->vcell_cap) {
         free(c->vcell_start);
@@ -221,17 +287,50 @@ static int mls_shape(const double *p, int n, const int *nb, const double *xs, co
     return 0;
 }
 
+/* Kernel matrix A (mls_shape) of base vertex k where the sheet's local
+ * spacing is hsv: the disc of radius rho max(hsv, hd_k), or on the contact
+ * line the ellipse rho_n hsv across the line and rho_t max(hsv, hd_k)
+ * along it (direction from its two neighbours; a collapsed line keeps the
+ * disc).  The transfer resolves the coarser of the two meshes along the
+ * line and the sheet across it. */
+static void kernel_matrix(const sheet_contact *c, int k, const double *xd, double hsv, double A[4])
+{
+    double hmax = fmax(hsv, c->hd[k]);
+    A[0] = A[3] = 1 / (c->rho * hmax);
+    A[1] = A[2] = 0;
+    if (c->rho_t > 0 && c->cl_prev[k] >= 0) {
+        const double *a = xd + 3 * c->cl_prev[k], *b = xd + 3 * c->cl_next[k];
+        double tx = b[0] - a[0], ty = b[1] - a[1], tl = sqrt(tx * tx + ty * ty);
+        if (tl > 0) {
+            double rt = c->rho_t * hmax, rn = c->rho_n * hsv;
+            tx /= tl, ty /= tl;
+            A[0] = tx / rt, A[1] = ty / rt;
+            A[2] = -ty / rn, A[3] = tx / rn;
+        }
+    }
+}
+
+/* Largest radius of base vertex k's support at sheet spacing hsv. */
+static double kernel_reach(const sheet_contact *c, int k, double hsv)
+{
+    double f = (c->rho_t > 0 && c->cl_prev[k] >= 0) ? fmax(c->rho_t, c->rho_n) : c->rho;
+    return f * fmax(hsv, c->hd[k]);
+}
+
 /* Smooth transfer weights of every base vertex: the MLS shape functions
- * of the sheet vertices within rho, and their xy gradients (central
- * differences of the shape functions, step 1e-6 rho: ~1e-9 accurate). */
+ * of the sheet vertices in its support, and their xy gradients (central
+ * differences of the shape functions, step 1e-6 of the radius: ~1e-9
+ * accurate; the support follows the sheet's spacing hs(p), linear in the
+ * sheet triangle below p, so the radii move with p in the quotients too). */
 static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
 {
     int nnz = 0;
-    double reach = fmax(c->rho, c->rho_t);
     for (int pass = 0; pass < 2; pass++) {
         nnz = 0;
         for (int k = 0; k < c->nbase; k++) {
             const double *p = xd + 3 * c->vtx[k];
+            const double *hg = c->hsg + 3 * k;
+            double reach = c->reach[k];
             int ci = (int)floor((p[0] - c->vx0) / c->vh), cj = (int)floor((p[1] - c->vy0) / c->vh);
             int q0 = nnz;
             for (int j = cj - 1; j <= cj + 1; j++)
@@ -256,26 +355,19 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
             int n = nnz - q0;
             const int *nb = c->sw_vtx + q0;
             double *N = c->sw_w + q0, *G = c->sw_tmp;
-            double A[4] = {1 / c->rho, 0, 0, 1 / c->rho};
-            if (c->rho_t > 0 && c->cl_prev[k] >= 0) {
-                /* contact-line vertex: ellipse, long along the line */
-                const double *a = xd + 3 * c->cl_prev[k], *b = xd + 3 * c->cl_next[k];
-                double tx = b[0] - a[0], ty = b[1] - a[1], tl = sqrt(tx * tx + ty * ty);
-                if (tl > 0) { /* (a collapsed line keeps the disc) */
-                    tx /= tl, ty /= tl;
-                    A[0] = tx / c->rho_t, A[1] = ty / c->rho_t;
-                    A[2] = -ty / c->rho_n, A[3] = tx / c->rho_n;
-                }
-            }
-            double hstep = 1e-6 * c->rho, pp[2];
+            double A[4];
+            kernel_matrix(c, k, xd, hg[0], A);
+            double hstep = 1e-6 * c->rho * hg[0], pp[2];
             if (mls_shape(p, n, nb, xs, A, N))
                 return 1;
             for (int d = 0; d < 2; d++) {
                 pp[0] = p[0], pp[1] = p[1];
                 pp[d] += hstep;
+                kernel_matrix(c, k, xd, hg[0] + hstep * hg[1 + d], A);
                 if (mls_shape(pp, n, nb, xs, A, G))
                     return 1;
                 pp[d] -= 2 * hstep;
+                kernel_matrix(c, k, xd, hg[0] - hstep * hg[1 + d], A);
                 if (mls_shape(pp, n, nb, xs, A, G + n))
                     return 1;
                 for (int q = 0; q < n; q++)
@@ -297,6 +389,20 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
         }
     }
     return 0;
+}
+
+/* The sheet's spacing hs and its xy gradient at base vertex k, linear in
+ * its sheet triangle (barycentric weights c->w). */
+static void spacing_at(sheet_contact *c, int k, const mesh *sh, const double *xs)
+{
+    const int *v = sh->tri + 3 * c->tri[k];
+    const double *a = xs + 3 * v[0], *b = xs + 3 * v[1], *d = xs + 3 * v[2];
+    double det = (b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]);
+    double h0 = c->hs[v[0]], h1 = c->hs[v[1]], h2 = c->hs[v[2]];
+    double *g = c->hsg + 3 * k;
+    g[0] = c->w[3 * k] * h0 + c->w[3 * k + 1] * h1 + c->w[3 * k + 2] * h2;
+    g[1] = ((h1 - h0) * (d[1] - a[1]) - (h2 - h0) * (b[1] - a[1])) / det;
+    g[2] = (-(h1 - h0) * (d[0] - a[0]) + (h2 - h0) * (b[0] - a[0])) / det;
 }
 
 /* xy barycentric coordinates of point p in triangle t; 1 if inside. */
@@ -338,6 +444,17 @@ int sheet_contact_locate(sheet_contact *c, const mesh *drop, const double *xd, c
         c->tri[k] = found;
     }
     if (c->rho > 0) {
+        c->hs_cl_min = INFINITY, c->hs_cl_max = 0, c->hd_cl_min = INFINITY;
+        for (int k = 0; k < c->nbase; k++) {
+            spacing_at(c, k, sheet, xs);
+            /* margin: the difference quotients move the support by 1e-6 */
+            c->reach[k] = kernel_reach(c, k, c->hsg[3 * k]) * (1 + 1e-5);
+            if (c->cl_prev[k] >= 0) {
+                c->hs_cl_min = fmin(c->hs_cl_min, c->hsg[3 * k]);
+                c->hs_cl_max = fmax(c->hs_cl_max, c->hsg[3 * k]);
+                c->hd_cl_min = fmin(c->hd_cl_min, c->hd[k]);
+            }
+        }
         if (build_vertex_grid(c, sheet, xs))
             return DS_FAIL(err, DS_ENUMERIC, "out of memory locating the droplet on the sheet");
         int rc = smooth_weights(c, xd, xs);
@@ -346,10 +463,26 @@ int sheet_contact_locate(sheet_contact *c, const mesh *drop, const double *xd, c
         if (rc > 0)
             return DS_FAIL(err, DS_ENUMERIC,
                            "a droplet base vertex has fewer than three sheet vertices in "
-                           "reach of the coupling radius %.3g (sheet torn or radius too small)",
+                           "reach of the coupling radius %.3g local spacings (sheet torn or "
+                           "radius too small)",
                            c->rho);
     }
     return DS_OK;
+}
+
+double sheet_spacing_at_line(const sheet_contact *c, const mesh *sheet)
+{
+    double sum = 0;
+    int n = 0;
+    for (int k = 0; k < c->nbase && c->hs; k++) {
+        if (c->cl_prev[k] < 0)
+            continue;
+        const int *v = sheet->tri + 3 * c->tri[k];
+        for (int a = 0; a < 3; a++)
+            sum += c->w[3 * k + a] * c->hs[v[a]];
+        n++;
+    }
+    return n ? sum / n : 0;
 }
 
 void sheet_contact_follow(const sheet_contact *c, const mesh *sheet, const double *xs_old,
@@ -424,6 +557,43 @@ void sheet_contact_normals(const sheet_contact *c, const mesh *sheet, const doub
         double l = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
         if (N[0] * p[0] + N[1] * p[1] + N[2] * p[2] < 0)
             l = -l; /* keep the orientation of the droplet's base normal */
+        for (int q = 0; q < 3; q++)
+            p[q] = N[q] / l;
+    }
+}
+
+void sheet_contact_own_normals(const sheet_contact *c, const mesh *sheet, const double *xs,
+                               double *n)
+{
+    for (int k = 0; k < c->nbase; k++) {
+        if (c->cl_prev[k] < 0)
+            continue;
+        const int *v = sheet->tri + 3 * c->tri[k];
+        double N[3] = {0, 0, 0};
+        for (int a = 0; a < 3; a++) {
+            double va[3] = {0, 0, 0};
+            /* vertex normal of v[a]: its triangles, area weighted (the
+             * sheet mesh has no vertex-to-triangle map; scan the star) */
+            for (int t = 0; t < sheet->nt; t++) {
+                const int *u = sheet->tri + 3 * t;
+                if (u[0] != v[a] && u[1] != v[a] && u[2] != v[a])
+                    continue;
+                const double *p0 = xs + 3 * u[0], *p1 = xs + 3 * u[1], *p2 = xs + 3 * u[2];
+                double e1[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+                double e2[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+                double tn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                e1[0] * e2[1] - e1[1] * e2[0]};
+                for (int q = 0; q < 3; q++)
+                    va[q] += tn[q];
+            }
+            double la = sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+            for (int q = 0; q < 3; q++)
+                N[q] += c->w[3 * k + a] * va[q] / la;
+        }
+        double *p = n + 3 * c->vtx[k];
+        double l = sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+        if (N[0] * p[0] + N[1] * p[1] + N[2] * p[2] < 0)
+            l = -l;
         for (int q = 0; q < 3; q++)
             p[q] = N[q] / l;
     }

@@ -126,3 +126,57 @@ void capillary_stiffness_free(capillary_stiffness *L)
     L->start = L->col = NULL;
     L->val = NULL;
 }
+
+double droplet_volume_sag(const mesh *m, const double *x, double *n)
+{
+    /* vertex normals per surface (cap, base: the contact line has one of
+     * each), area weighted, unnormalised then normalised */
+    size_t nv3 = 3 * (size_t)m->nv;
+    memset(n, 0, sizeof(double) * 2 * nv3);
+    for (int t = 0; t < m->nt; t++) {
+        const int *v = m->tri + 3 * t;
+        const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        double *nn = n + (m->tri_tag[t] == MESH_TAG_BASE ? nv3 : 0);
+        for (int k = 0; k < 3; k++)
+            for (int q = 0; q < 3; q++)
+                nn[3 * v[k] + q] += N[q];
+    }
+    for (size_t i = 0; i < 2 * nv3; i += 3) {
+        double l = sqrt(n[i] * n[i] + n[i + 1] * n[i + 1] + n[i + 2] * n[i + 2]);
+        if (l > 0)
+            n[i] /= l, n[i + 1] /= l, n[i + 2] /= l;
+    }
+    double sag = 0;
+    for (int t = 0; t < m->nt; t++) {
+        const int *v = m->tri + 3 * t;
+        const double *nn = n + (m->tri_tag[t] == MESH_TAG_BASE ? nv3 : 0);
+        const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        double area = 0.5 * sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]), s = 0;
+        for (int k = 0; k < 3; k++) {
+            int i = v[k], j = v[(k + 1) % 3];
+            for (int q = 0; q < 3; q++)
+                s += (nn[3 * j + q] - nn[3 * i + q]) * (x[3 * j + q] - x[3 * i + q]);
+        }
+        sag += area * s / 24;
+    }
+    return sag;
+}
+
+double droplet_volume_smooth(const mesh *m, const double *x)
+{
+    double *n = malloc(sizeof(double) * 6 * (size_t)m->nv);
+    double v = mesh_volume(m, x);
+    if (!n)
+        return NAN;
+    v += droplet_volume_sag(m, x, n);
+    free(n);
+    return v;
+}

@@ -33,17 +33,20 @@ double scene_mean_contact_angle(droplet_sim *s)
     return a / w * DEG;
 }
 
-double scene_micro_angle_substrate(droplet_sim *s)
+double scene_micro_angle_substrate(droplet_sim *s, int own)
 {
     const mesh *m = &s->drop;
-    if (m->ncl == 0 || s->substrate == SUBSTRATE_NONE)
+    if (m->ncl == 0 || s->substrate == SUBSTRATE_NONE || (own && !s->sheet))
         return NAN;
     base_vertex_normals(m, s->x, s->nbase);
     if (s->sheet) {
         ds_err err = {0};
         if (sheet_contact_locate(&s->contact, m, s->x, &s->sheet->m, s->sheet->x, &err) != DS_OK)
             return NAN;
-        sheet_contact_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
+        if (own)
+            sheet_contact_own_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
+        else
+            sheet_contact_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
     }
     double *uc = malloc(sizeof(double) * 6 * (size_t)m->ncl);
     if (!uc)
@@ -170,7 +173,10 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->steps = s->steps;
     out->t_final = s->t;
     out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
-    out->volume_rel_error = (mesh_volume(m, s->x) - s->V0) / s->V0;
+    /* on a substrate the smooth volume, which V0 = 2 pi/3 fixes (step.c) */
+    double vol = s->substrate != SUBSTRATE_NONE ? droplet_volume_smooth(m, s->x)
+                                                : mesh_volume(m, s->x);
+    out->volume_rel_error = (vol - s->V0) / s->V0;
     out->min_angle_deg = mesh_min_angle_deg(m, s->x);
     out->rcond = s->rcond;
     out->dense_n = s->es.n;
@@ -178,7 +184,7 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->h_l = out->h_u = out->h = out->theta_l_deg = out->theta_u_deg = nan;
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
     out->contact_line_z = nan;
-    out->theta_micro_base_deg = nan;
+    out->theta_micro_base_deg = out->theta_micro_sheet_deg = nan;
     out->hoop_min = out->ripple_amplitude = out->ripple_smooth = out->ripple_rel = nan;
     out->wrinkled = 0;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
@@ -205,7 +211,8 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->theta_u_deg = mt.theta_u * DEG;
     out->theta_macro_deg = mt.theta_macro * DEG;
     out->theta_micro_base_deg = mt.theta_micro * DEG;
-    out->theta_micro_deg = scene_micro_angle_substrate(s);
+    out->theta_micro_deg = scene_micro_angle_substrate(s, 0);
+    out->theta_micro_sheet_deg = scene_micro_angle_substrate(s, 1);
     if (s->sheet)
         measure_ripples(s, mt.contact_radius, out);
     out->contact_radius = mt.contact_radius;
@@ -248,6 +255,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "theta_macro_deg", sum->theta_macro_deg);
     out_json_num(&j, "theta_micro_deg", sum->theta_micro_deg);
     out_json_num(&j, "theta_micro_base_deg", sum->theta_micro_base_deg);
+    out_json_num(&j, "theta_micro_sheet_deg", sum->theta_micro_sheet_deg);
     if (s->sheet) {
         out_json_num(&j, "hoop_stress_min", sum->hoop_min);
         out_json_num(&j, "ripple_amplitude", sum->ripple_amplitude);

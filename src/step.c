@@ -31,22 +31,13 @@ static int sheet_setup(droplet_sim *s, ds_err *err)
     if (!s->xsheet_old || !s->sheet_prox || !s->xsheet_sub)
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     DS_TRY(sheet_contact_init(&s->contact, &s->drop, err));
-    /* transfer radius in mean edge lengths of the sheet (docs/model.md) */
-    const mesh *sm = &s->sheet->m;
-    double hsum = 0;
-    for (int e = 0; e < sm->ne; e++) {
-        const double *a = s->sheet->x + 3 * sm->edge[2 * e];
-        const double *b = s->sheet->x + 3 * sm->edge[2 * e + 1];
-        hsum += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                     (a[2] - b[2]) * (a[2] - b[2]));
-    }
-    s->sheet_h = hsum / (sm->ne > 0 ? sm->ne : 1);
-    s->contact.rho = s->p->coupling_radius * s->sheet_h;
-    /* contact-line vertices: an ellipse, rho across the line, coupling_line
-     * along it (docs/model.md section 8) */
-    s->contact.rho_n = s->contact.rho;
-    s->contact.rho_t = s->p->coupling_line > 0 ? s->p->coupling_line * s->sheet_h : 0;
-    return sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err);
+    /* transfer radii in local spacings of the sheet and the droplet
+     * (docs/model.md section 8) */
+    DS_TRY(sheet_contact_set_radii(&s->contact, &s->sheet->m, s->sheet->x, s->p->coupling_radius,
+                                   s->p->coupling_line, err));
+    DS_TRY(sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err));
+    s->sheet_h = sheet_spacing_at_line(&s->contact, &s->sheet->m);
+    return DS_OK;
 }
 
 int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate, ds_err *err)
@@ -89,6 +80,16 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
         s->nu_cl = s->l_cl + s->drop.ncl;
     }
     s->V0 = mesh_volume(&s->drop, s->x);
+    if (substrate != SUBSTRATE_NONE) {
+        /* SPEC: V0 = 2 pi/3 exactly, for the smooth surface through the
+         * vertices (the polyhedron is 1.4 % short on the coarse droplet;
+         * docs/model.md section 7): scale about the origin, the base stays
+         * on z = 0 */
+        double sc = cbrt(2 * M_PI / 3 / droplet_volume_smooth(&s->drop, s->x));
+        for (size_t k = 0; k < n; k++)
+            s->x[k] *= sc;
+        s->V0 = 2 * M_PI / 3;
+    }
     s->implicit = 1;
     s->remesh = substrate != SUBSTRATE_NONE;
     /* redistribute when the worst triangle has lost 30 % of its smallest angle */
@@ -380,11 +381,16 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
 }
 
 /* Restore V = V0 by moving the non-base vertices along the volume gradient
- * (Newton on s: V(x + s g) = V0); base vertices stay on the plane. */
+ * (Newton on s: V(x + s g) = V0); base vertices stay on the plane.  On a
+ * substrate V is the smooth volume: the polyhedron's target is V0 minus
+ * the sag volume, frozen over the projection (it moves by O(h^2) of it). */
 static void project_volume(droplet_sim *s)
 {
     const mesh *m = &s->drop;
     int nv = m->nv;
+    double V0 = s->V0;
+    if (s->substrate != SUBSTRATE_NONE)
+        V0 -= droplet_volume_smooth(m, s->x) - mesh_volume(m, s->x);
     for (int it = 0; it < 3; it++) {
         double V = mesh_volume(m, s->x);
         mesh_volume_gradient(m, s->x, s->work);
@@ -396,10 +402,10 @@ static void project_volume(droplet_sim *s)
             for (int a = 0; a < 3; a++)
                 gg += s->work[3 * i + a] * s->work[3 * i + a];
         }
-        double step = (s->V0 - V) / gg;
+        double step = (V0 - V) / gg;
         for (int k = 0; k < 3 * nv; k++)
             s->x[k] += step * s->work[k];
-        if (fabs(s->V0 - V) < 1e-15 * s->V0)
+        if (fabs(V0 - V) < 1e-15 * V0)
             break;
     }
 }

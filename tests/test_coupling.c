@@ -42,8 +42,8 @@ static double height_at(sheet_contact *c, mesh *drop, double *xd, int k, const d
 }
 
 /* rho_edges: transfer radius; line_edges > 0: contact-line vertices use
- * the ellipse rho_edges across x line_edges along the line (both in mean
- * sheet edge lengths) */
+ * the ellipse rho_edges across x line_edges along the line (both in local
+ * spacings: the sheet's across, the coarser of sheet and droplet along) */
 static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh)
 {
     char tag[48];
@@ -58,16 +58,10 @@ static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh)
     double *xd = malloc(sizeof(double) * 3 * (size_t)nvd);
     memcpy(xs, sh->x0, sizeof(double) * 3 * (size_t)nvs);
     memcpy(xd, drop->x0, sizeof(double) * 3 * (size_t)nvd);
-    double hsum = 0;
-    for (int e = 0; e < sh->ne; e++) {
-        const double *a = xs + 3 * sh->edge[2 * e], *b = xs + 3 * sh->edge[2 * e + 1];
-        hsum += hypot(a[0] - b[0], a[1] - b[1]);
-    }
     sheet_contact c;
     ds_err err = {0};
     sheet_contact_init(&c, drop, &err);
-    c.rho = c.rho_n = rho_edges * hsum / sh->ne;
-    c.rho_t = line_edges * hsum / sh->ne;
+    sheet_contact_set_radii(&c, sh, sh->x0, rho_edges, line_edges, &err);
 
     /* a tilted plane z = 0.1 x - 0.05 y + 0.02 */
     for (int v = 0; v < nvs; v++)
