@@ -42,7 +42,8 @@ LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
 .PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
-        clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study
+        clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study \
+        convergence
 .DELETE_ON_ERROR:
 
 BIN      ?= bin/dropsheet
@@ -123,6 +124,12 @@ coupling-study: deps
 uniaxial-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/uniaxial_study.sh
+
+# sheet spacing at the contact line: lens and clamped on sheet_g1..g4
+# (DROPS="coarse fine" adds the fine droplet)
+convergence: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/convergence.sh
 
 rigid-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet

@@ -156,6 +156,15 @@ int metrics_cross_sections(const mesh *m, const double *x, int nsec, metrics *ou
 /* Focal length of a thick biconvex lens from the lens maker's equation,
  * 1/f = (n-1) [1/R1 - 1/R2 + (n-1) h / (n R1 R2)] with 1/R1 = kappa_upper and
  * 1/R2 = -kappa_lower (paper, Fig. focal); curvatures may be 0 (flat side). */
+/* Height along n (from c) of the extremum of the droplet's surface near
+ * its extremal vertex of class vtx (VTX_BASE: sign -1, the lowest point;
+ * VTX_CAP: +1, the highest): the stationary point of a least-squares
+ * quadratic z(s, t) over the 12 nearest vertices of that class in the
+ * plane (e1, e2), or the vertex's own height where the fit has no such
+ * extremum within its reach (a flat base).  src/metrics_extremum.c. */
+double surface_extremum(const mesh *m, const double *x, const double c[3], const double n[3],
+                        const double e1[3], const double e2[3], int vtx, double sign);
+
 double lens_focal_length(double kappa_upper, double kappa_lower, double h, double n_lens);
 
 /* ---- sheet stress profile (paper, Fig. tension) ---- */

@@ -452,6 +452,18 @@ static void heights_and_footprint(const mesh *m, const double *x, const double *
         zmin = v == 0 ? z : fmin(zmin, z);
         zmax = v == 0 ? z : fmax(zmax, z);
     }
+    /* between the vertices: the quadratic fit's extremum on the surface
+     * whose vertex is extremal (metrics_extremum.c) */
+    for (int v = 0; v < m->nv; v++) {
+        sub3(x + 3 * v, out->centre, r);
+        double z = dot3(r, out->normal);
+        if (z == zmin && m->vclass[v] == VTX_BASE)
+            zmin = fmin(zmin, surface_extremum(m, x, out->centre, out->normal, out->e1, out->e2,
+                                               VTX_BASE, -1));
+        else if (z == zmax && m->vclass[v] == VTX_CAP)
+            zmax = fmax(zmax, surface_extremum(m, x, out->centre, out->normal, out->e1, out->e2,
+                                               VTX_CAP, +1));
+    }
     out->h_l = 0.0 - zmin;   /* not -0 for a flat base */
     out->h_u = zmax;
     out->h = out->h_l + out->h_u;
