@@ -319,7 +319,7 @@ static double kernel_reach(const sheet_contact *c, int k, double hsv)
 
 /* Smooth transfer weights of every base vertex: the MLS shape functions
  * of the sheet vertices in its support, and their xy gradients (central
- * differences of the shape functions, step 1e-6 of the radius: ~1e-9
+ * differences of the shape functions, step 1e-5 of the narrowest radius: ~1e-9
  * accurate; the support follows the sheet's spacing hs(p), linear in the
  * sheet triangle below p, so the radii move with p in the quotients too). */
 static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
@@ -357,7 +357,7 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
             double *N = c->sw_w + q0, *G = c->sw_tmp;
             double A[4];
             kernel_matrix(c, k, xd, hg[0], A);
-            double hstep = 1e-6 * c->rho * hg[0], pp[2];
+            double hstep = 1e-5 * c->rho_n * hg[0], pp[2]; /* 1e-5 of the narrowest reach */
             if (mls_shape(p, n, nb, xs, A, N))
                 return 1;
             for (int d = 0; d < 2; d++) {

@@ -44,15 +44,15 @@ static double height_at(sheet_contact *c, mesh *drop, double *xd, int k, const d
 /* rho_edges: transfer radius; line_edges > 0: contact-line vertices use
  * the ellipse rho_edges across x line_edges along the line (both in local
  * spacings: the sheet's across, the coarser of sheet and droplet along) */
-static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh)
+static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh, const char *sheet_name)
 {
-    char tag[48];
+    char tag[80];
     if (rho_edges <= 0)
-        snprintf(tag, sizeof tag, "barycentric");
+        snprintf(tag, sizeof tag, "%s barycentric", sheet_name);
     else if (line_edges > 0)
-        snprintf(tag, sizeof tag, "smooth%.3g_line%.3g", rho_edges, line_edges);
+        snprintf(tag, sizeof tag, "%s smooth%.3g_line%.3g", sheet_name, rho_edges, line_edges);
     else
-        snprintf(tag, sizeof tag, "smooth%.3g", rho_edges);
+        snprintf(tag, sizeof tag, "%s smooth%.3g", sheet_name, rho_edges);
     int nvs = sh->nv, nvd = drop->nv;
     double *xs = malloc(sizeof(double) * 3 * (size_t)nvs);
     double *xd = malloc(sizeof(double) * 3 * (size_t)nvd);
@@ -174,6 +174,41 @@ static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh)
     sheet_contact_free(&c);
 }
 
+/* The supports follow the local spacing: across the line 1.25 hs(p) (the
+ * sheet's), along it 2.5 max(hs, hd) (the coarser of sheet and droplet
+ * line); finer: the contact-line vertices see a sheet finer than their own
+ * spacing (required on a graded sheet, reported on the uniform one). */
+static void local_spacing(mesh *drop, mesh *sh, const char *name, int finer)
+{
+    sheet_contact c;
+    ds_err err = {0};
+    sheet_contact_init(&c, drop, &err);
+    sheet_contact_set_radii(&c, sh, sh->x0, 1.25, 2.5, &err);
+    int ok = sheet_contact_locate(&c, drop, drop->x0, sh, sh->x0, &err) == DS_OK;
+    double worst = 0;
+    for (int k = 0; ok && k < c.nbase; k++) {
+        double hs = c.hsg[3 * k], want;
+        if (c.cl_prev[k] >= 0)
+            want = 2.5 * fmax(hs, c.hd[k]) * (1 + 1e-5);
+        else
+            want = 1.25 * fmax(hs, c.hd[k]) * (1 + 1e-5);
+        worst = fmax(worst, fabs(c.reach[k] / want - 1));
+    }
+    check(ok && worst < 1e-12, "coupling_radius_from_local_spacing",
+          "%s: reach of every base vertex = its local radius to %.1e; sheet spacing under the "
+          "line %.4f..%.4f, the droplet line's own %.4f", name, worst, c.hs_cl_min, c.hs_cl_max,
+          c.hd_cl_min);
+    if (finer)
+        check(ok && c.hs_cl_max < c.hd_cl_min, "coupling_sheet_finer_than_line",
+              "%s: sheet spacing under the contact line <= %.4f < the line's own spacing %.4f "
+              "(ratio %.2f)", name, c.hs_cl_max, c.hd_cl_min, c.hs_cl_max / c.hd_cl_min);
+    else
+        printf("   %s: sheet spacing under the contact line %.4f..%.4f, the line's own %.4f "
+               "(ratio %.2f: not finer; the ridge is then rounded over the sheet's spacing)\n",
+               name, c.hs_cl_min, c.hs_cl_max, c.hd_cl_min, c.hs_cl_max / c.hd_cl_min);
+    sheet_contact_free(&c);
+}
+
 int main(void)
 {
     mesh drop, sh;
@@ -183,10 +218,20 @@ int main(void)
         check(0, "coupling_meshes", "%s", err.msg);
         return test_summary();
     }
-    run(0.0, 0.0, &drop, &sh);
-    run(1.25, 0.0, &drop, &sh);
-    run(2.0, 0.0, &drop, &sh);
-    run(1.25, 2.5, &drop, &sh); /* the default: elliptic on the contact line */
+    run(0.0, 0.0, &drop, &sh, "sheet_coarse");
+    run(1.25, 0.0, &drop, &sh, "sheet_coarse");
+    run(2.0, 0.0, &drop, &sh, "sheet_coarse");
+    run(1.25, 2.5, &drop, &sh, "sheet_coarse"); /* the default: elliptic on the contact line */
+    local_spacing(&drop, &sh, "sheet_coarse", 0);
+    mesh_free(&sh);
+    /* a sheet graded toward the contact line: radii from the local spacing */
+    if (mesh_read_msh("meshes/sheet_g3.msh", MESH_SHEET, &sh, &err) != DS_OK) {
+        check(0, "coupling_meshes", "%s", err.msg);
+        mesh_free(&drop);
+        return test_summary();
+    }
+    run(1.25, 2.5, &drop, &sh, "sheet_g3");
+    local_spacing(&drop, &sh, "sheet_g3", 1);
     mesh_free(&drop);
     mesh_free(&sh);
     return test_summary();
