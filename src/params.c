@@ -352,8 +352,11 @@ static int check_readable(const char *opt, const char *path, ds_err *err)
     return DS_OK;
 }
 
-/* Mesh paths the user did not give: meshes/<drop|sheet>_<coarse|fine>.msh,
- * a sphere for the free drop.  Their existence is the mesh reader's check. */
+/* Mesh paths the user did not give: meshes/drop_<coarse|fine>.msh, a
+ * sphere for the free drop, and the sheets graded toward the contact line,
+ * coarse sheet_g2 and fine sheet_g4 (docs/model.md section 8: the most
+ * accurate per second of wall time).  Their existence is the mesh reader's
+ * check. */
 static void fill_default_meshes(ds_params *p)
 {
     const char *level = p->fine ? "fine" : "coarse";
@@ -364,7 +367,8 @@ static void fill_default_meshes(ds_params *p)
             snprintf(p->drop_mesh, sizeof p->drop_mesh, "meshes/drop_%s.msh", level);
     }
     if (!p->sheet_mesh[0])
-        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_%s.msh", level);
+        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_%s.msh",
+                 p->fine ? "g4" : "g2");
 }
 
 static int finish(ds_params *p, int have_protocol, ds_err *err)

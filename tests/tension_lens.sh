@@ -5,18 +5,17 @@
 # contact radius 1.03763, h_u = 0.80375, h_l = 0.26792, and the sheet
 # outside flat at the height of its clamped edges, so the contact line at
 # z = 0, the droplet's top at 0.80375 and its bottom at -0.26792.
-# make test: coarse meshes, 6 % / 1.5 deg (the transfer rounds the ridge
-# under the line over its width across the line: first order in h; with
-# the default contact-line ellipse h_l is -4.2 % coarse, -1.9 % fine;
-# docs/model.md section 8).
-# make validate (DS_VALIDATE): also the fine meshes at the issue's 2 % / 1 deg,
-# and the errors must shrink from coarse to fine:
+# make test: the default coarse meshes (droplet coarse, sheet graded toward
+# the line, sheet_g4), the issue's 1 % / 0.5 deg (issue 11; measured
+# h_l -0.14 %, h_u +0.44 %, a +0.06 %, theta_u +0.17, theta_l -0.19 deg;
+# docs/model.md section 8, "Graded sheets").
+# make validate (DS_VALIDATE): also the fine meshes at the issue's 0.3 % /
+# 0.2 deg, and the errors must shrink from coarse to fine:
 #  - tension_lens_geometry_converges: the droplet's absolute geometry, the
 #    heights of its contact line, top and bottom and its contact radius;
 #  - tension_lens_converges: a, h_l and theta_l.  h_u (= top - contact line)
-#    and theta_u are differences of the geometric errors, which cancel on
-#    the coarse meshes (top -0.005, contact line -0.008) and add on the fine
-#    ones (+0.002, -0.004); their trend is printed, not required.
+#    and theta_u are differences of the geometric errors; their trend is
+#    printed, not required.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -35,10 +34,10 @@ lens() { # mesh tol dtol -> prints checks, writes $tmp/err_<mesh>
     ae = 1.03763; hue = 0.80375; hle = 0.26792; tue = 75.522; tle = 28.955
     e1 = (a - ae) / ae; e2 = (hu - hue) / hue; e3 = (hl - hle) / hle
     ok = (e1 < tol && -e1 < tol && e2 < tol && -e2 < tol && e3 < tol && -e3 < tol)
-    printf "%s tension_lens_shape_%s: a=%.5f (%+.2f%%) h_u=%.5f (%+.2f%%) h_l=%.5f (%+.2f%%) tol %.0f%%, %d steps, %d s\n",
+    printf "%s tension_lens_shape_%s: a=%.5f (%+.2f%%) h_u=%.5f (%+.2f%%) h_l=%.5f (%+.2f%%) tol %.1f%%, %d steps, %d s\n",
       ok ? "PASS" : "FAIL", mesh, a, 100*e1, hu, 100*e2, hl, 100*e3, 100*tol, steps, wall
     okt = (tu - tue < dtol && tue - tu < dtol && tl - tle < dtol && tle - tl < dtol)
-    printf "%s tension_lens_angles_%s: theta_u=%.3f (exact %.3f) theta_l=%.3f (exact %.3f), tol %.1f deg\n",
+    printf "%s tension_lens_angles_%s: theta_u=%.3f (exact %.3f) theta_l=%.3f (exact %.3f), tol %.2f deg\n",
       okt ? "PASS" : "FAIL", mesh, tu, tue, tl, tle, dtol
     a1 = e1 < 0 ? -e1 : e1; a3 = e3 < 0 ? -e3 : e3; du = tu - tue; dl = tl - tle
     a2 = e2 < 0 ? -e2 : e2
@@ -49,9 +48,9 @@ lens() { # mesh tol dtol -> prints checks, writes $tmp/err_<mesh>
       zc < 0 ? -zc : zc, zt < 0 ? -zt : zt, zb < 0 ? -zb : zb > ef
   }'
 }
-lens coarse 0.06 1.5
+lens coarse 0.01 0.5
 if [ -n "${DS_VALIDATE:-}" ]; then
-  lens fine 0.02 1.0
+  lens fine 0.003 0.2
   if [ -f "$tmp/err_coarse" ] && [ -f "$tmp/err_fine" ]; then
     read c1 c3 cu cl c2 cz ct cb < "$tmp/err_coarse"; read f1 f3 fu fl f2 fz ft fb < "$tmp/err_fine"
     awk -v c1=$c1 -v c3=$c3 -v cu=$cu -v cl=$cl -v c2=$c2 -v f1=$f1 -v f3=$f3 -v fu=$fu -v fl=$fl -v f2=$f2 'BEGIN {

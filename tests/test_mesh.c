@@ -19,6 +19,9 @@ static const expected meshes[] = {
     {"meshes/sheet_coarse.msh", MESH_SHEET, 514, 946},   {"meshes/sheet_fine.msh", MESH_SHEET, 1973, 3784},
     {"meshes/sphere_1.msh", MESH_DROPLET, 100, 196},     {"meshes/sphere_2.msh", MESH_DROPLET, 394, 784},
     {"meshes/sphere_3.msh", MESH_DROPLET, 1570, 3136},
+    /* graded toward the contact line (sheet_graded.geo, h_cl 0.1 .. 0.0125) */
+    {"meshes/sheet_g1.msh", MESH_SHEET, 916, 1750},      {"meshes/sheet_g2.msh", MESH_SHEET, 2316, 4550},
+    {"meshes/sheet_g3.msh", MESH_SHEET, 6810, 13538},    {"meshes/sheet_g4.msh", MESH_SHEET, 22554, 45026},
 };
 
 static int read_or_report(const char *path, int kind, mesh *m)
@@ -366,6 +369,8 @@ int main(void)
     contact_line_is_ccw_unit_circle("meshes/drop_fine.msh", 64);
     sheet_boundary_is_the_square("meshes/sheet_coarse.msh", 80);
     sheet_boundary_is_the_square("meshes/sheet_fine.msh", 160);
+    sheet_boundary_is_the_square("meshes/sheet_g2.msh", 80);
+    sheet_boundary_is_the_square("meshes/sheet_g4.msh", 80);
     gradients_match_finite_differences();
     sphere_vertex_normals_are_radial();
     format_41_reads_like_22();
