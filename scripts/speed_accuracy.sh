@@ -5,7 +5,8 @@
 #   free drop, l = 2 decay rate on sphere_1..3 (linear response)
 #   rigid substrate, 60 deg cap contact radius on the coarse and fine droplet
 #   (from results/rigid/caps.csv and results/bench/step_rigid_*_2t.json)
-#   elastic-sheet coupling, Neumann lens h_l on the coarse and fine meshes
+#   elastic-sheet coupling, Neumann lens h_l on the coarse and fine meshes,
+#   and on the graded sheets of make convergence (results/convergence)
 # -> results/speed_accuracy.csv (case, mesh, unknowns, rel_error, s_per_step)
 set -u
 bin=${DROPSHEET:-./bin/dropsheet}
@@ -49,4 +50,12 @@ for kern in _line2.5 disc; do
     fi
   done
 done
+# Neumann lens h_l on the graded sheets (make convergence): the error
+# against the exact lens and the run's mean wall time per step (the runs'
+# own, on the shared machine; not the bench)
+if [ -f results/convergence/runs.csv ]; then
+  awk -F, 'NR > 1 && $1 == "lens2" && $5 == 0 && $7 > 0 {
+    printf "lens-h_l-graded,drop_%s+sheet_%s,,%.6f,%.6g\n", $2, $3, $9 / 0.26792 - 1, $18 / $7 }' \
+    results/convergence/runs.csv >> "$out.tmp"
+fi
 mv "$out.tmp" "$out"

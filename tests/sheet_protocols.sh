@@ -10,8 +10,11 @@ trap 'rm -rf "$tmp"' EXIT
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 run() { # name args...
   n=$1; shift
-  "$bin" run "$@" --mesh coarse --t-end 0.6 --quiet --out "$tmp/$n" || echo "FAIL sheet_scene_$n: exit status $?"
+  "$bin" run "$@" --mesh coarse --sheet-mesh meshes/sheet_coarse.msh --t-end 0.6 --quiet --out "$tmp/$n" || echo "FAIL sheet_scene_$n: exit status $?"
 }
+# (the uniform sheets, not the graded defaults: these are the paper's
+# trends, and the graded sheets' Skalak step would make this 7 runs of
+# minutes each; the graded sheets' accuracy is make convergence's)
 run thin --protocol clamped --thickness 0.01 --theta-eq 90
 run thick --protocol clamped --thickness 0.045 --theta-eq 90
 run mid --protocol clamped --thickness 0.02 --theta-eq 90
@@ -57,7 +60,7 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
 # row of vertices and the run stopped with exit 3 at its second step.  Four
 # steps (~20 s) must run and keep the droplet's triangles sound.
 "$bin" run --protocol uniaxial --lateral free --thickness 0.02 --theta-eq 90 --strain 0.15 \
-  --mesh fine --t-end 0.008 --quiet --out "$tmp/fine_free" 2> "$tmp/fine_free.err"
+  --mesh fine --sheet-mesh meshes/sheet_fine.msh --t-end 0.008 --quiet --out "$tmp/fine_free" 2> "$tmp/fine_free.err"
 rc=$?
 ma=$(num min_angle_deg "$tmp/fine_free/summary.json" 2>/dev/null)
 st=$(num steps "$tmp/fine_free/summary.json" 2>/dev/null)
