@@ -353,9 +353,9 @@ static int check_readable(const char *opt, const char *path, ds_err *err)
 }
 
 /* Mesh paths the user did not give: meshes/drop_<coarse|fine>.msh, a
- * sphere for the free drop, and the sheets graded toward the contact line,
- * coarse sheet_g2 and fine sheet_g4 (docs/model.md section 8: the most
- * accurate per second of wall time).  Their existence is the mesh reader's
+ * sphere for the free drop, and for both levels the sheet graded toward the
+ * contact line sheet_g2 (docs/model.md section 8, "Graded sheets": the
+ * most accurate per second of wall time).  Their existence is the mesh reader's
  * check. */
 static void fill_default_meshes(ds_params *p)
 {
@@ -367,8 +367,7 @@ static void fill_default_meshes(ds_params *p)
             snprintf(p->drop_mesh, sizeof p->drop_mesh, "meshes/drop_%s.msh", level);
     }
     if (!p->sheet_mesh[0])
-        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_%s.msh",
-                 p->fine ? "g4" : "g2");
+        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_g2.msh");
 }
 
 static int finish(ds_params *p, int have_protocol, ds_err *err)

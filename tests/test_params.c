@@ -98,7 +98,7 @@ static void good_lines_parse(const char *self)
           rc, params_protocol_name(p.protocol), p.theta_eq_deg, p.thickness, p.strain,
           params_lateral_name(p.lateral), p.fine);
     check(strcmp(p.drop_mesh, "meshes/drop_fine.msh") == 0 &&
-              strcmp(p.sheet_mesh, "meshes/sheet_g4.msh") == 0,
+              strcmp(p.sheet_mesh, "meshes/sheet_g2.msh") == 0,
           "fine_default_meshes", "%s %s", p.drop_mesh, p.sheet_mesh);
 
     rc = parse_line("run --protocol free-drop --mode 4 --amplitude -0.1", &p, &err);
