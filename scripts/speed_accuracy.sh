@@ -55,7 +55,8 @@ done
 # own, on the shared machine; not the bench)
 if [ -f results/convergence/runs.csv ]; then
   awk -F, 'NR > 1 && $1 == "lens2" && $5 == 0 && $7 > 0 {
-    printf "lens-h_l-graded,drop_%s+sheet_%s,,%.6f,%.6g\n", $2, $3, $9 / 0.26792 - 1, $18 / $7 }' \
+    printf "lens-h_l-graded,drop_%s+sheet_%s,%d,%.6f,%.6g\n", $2, $3, $2 == "fine" ? 4092 : 1037,
+      $9 / 0.26792 - 1, $18 / $7 }' \
     results/convergence/runs.csv >> "$out.tmp"
 fi
 mv "$out.tmp" "$out"
