@@ -25,7 +25,8 @@ void droplet_rigid_modes(int nv, const double *x, double *R);
  * times the mean of quadratic minus linear interpolant, (1/24) sum over its
  * edges e of e^T H e, with e^T H e = (n_j - n_i) . (x_j - x_i) from the vertex
  * normals of its own surface (cap or base).  mesh_volume + this is the
- * smooth volume to O(h^4) (docs/model.md section 7); n is scratch of 6*nv. */
+ * smooth volume to higher order (measured h^2.6-2.8 on the committed meshes;
+ * docs/model.md section 7); n is scratch of 6*nv. */
 double droplet_volume_sag(const mesh *m, const double *x, double *n);
 
 /* mesh_volume + droplet_volume_sag: the droplet's volume on a substrate

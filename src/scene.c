@@ -173,10 +173,10 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->steps = s->steps;
     out->t_final = s->t;
     out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
-    /* on a substrate the smooth volume, which V0 = 2 pi/3 fixes (step.c) */
-    double vol = s->substrate != SUBSTRATE_NONE ? droplet_volume_smooth(m, s->x)
-                                                : mesh_volume(m, s->x);
-    out->volume_rel_error = (vol - s->V0) / s->V0;
+    out->volume_rel_error = (mesh_volume(m, s->x) - s->V0) / s->V0;
+    /* the smooth volume against SPEC's 2 pi/3 (exact at the start, step.c) */
+    out->volume_smooth_rel_error =
+        s->substrate != SUBSTRATE_NONE ? droplet_volume_smooth(m, s->x) / (2 * M_PI / 3) - 1 : NAN;
     out->min_angle_deg = mesh_min_angle_deg(m, s->x);
     out->rcond = s->rcond;
     out->dense_n = s->es.n;
@@ -273,6 +273,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "dtheta_rel", sum->dtheta_rel);
     out_json_num(&j, "focal_length", sum->focal_length);
     out_json_num(&j, "volume_rel_error", sum->volume_rel_error);
+    out_json_num(&j, "volume_smooth_rel_error", sum->volume_smooth_rel_error);
     out_json_num(&j, "energy", sum->energy);
     out_json_num(&j, "max_energy_increase", sum->max_energy_increase);
     out_json_num(&j, "max_energy_increase_remesh", sum->max_energy_increase_remesh);

@@ -88,7 +88,11 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
         double sc = cbrt(2 * M_PI / 3 / droplet_volume_smooth(&s->drop, s->x));
         for (size_t k = 0; k < n; k++)
             s->x[k] *= sc;
-        s->V0 = 2 * M_PI / 3;
+        /* the polyhedron's target: fixed, so that the dynamics steps keep
+         * descending (a target moving with the sag raised F0 by ~1e-6 per
+         * step); the smooth volume then drifts with the sag,
+         * volume_smooth_rel_error in summary.json */
+        s->V0 = mesh_volume(&s->drop, s->x);
     }
     s->implicit = 1;
     s->remesh = substrate != SUBSTRATE_NONE;
@@ -381,16 +385,12 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
 }
 
 /* Restore V = V0 by moving the non-base vertices along the volume gradient
- * (Newton on s: V(x + s g) = V0); base vertices stay on the plane.  On a
- * substrate V is the smooth volume: the polyhedron's target is V0 minus
- * the sag volume, frozen over the projection (it moves by O(h^2) of it). */
+ * (Newton on s: V(x + s g) = V0); base vertices stay on the plane. */
 static void project_volume(droplet_sim *s)
 {
     const mesh *m = &s->drop;
     int nv = m->nv;
     double V0 = s->V0;
-    if (s->substrate != SUBSTRATE_NONE)
-        V0 -= droplet_volume_smooth(m, s->x) - mesh_volume(m, s->x);
     for (int it = 0; it < 3; it++) {
         double V = mesh_volume(m, s->x);
         mesh_volume_gradient(m, s->x, s->work);
