@@ -35,17 +35,20 @@ double scene_mean_contact_angle(droplet_sim *s)
     return a / w * DEG;
 }
 
-double scene_micro_angle_substrate(droplet_sim *s)
+double scene_micro_angle_substrate(droplet_sim *s, int own)
 {
     const mesh *m = &s->drop;
-    if (m->ncl == 0 || s->substrate == SUBSTRATE_NONE)
+    if (m->ncl == 0 || s->substrate == SUBSTRATE_NONE || (own && !s->sheet))
         return NAN;
     base_vertex_normals(m, s->x, s->nbase);
     if (s->sheet) {
         ds_err err = {0};
         if (sheet_contact_locate(&s->contact, m, s->x, &s->sheet->m, s->sheet->x, &err) != DS_OK)
             return NAN;
-        sheet_contact_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
+        if (own)
+            sheet_contact_own_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
+        else
+            sheet_contact_normals(&s->contact, &s->sheet->m, s->sheet->x, s->nbase);
     }
     double *uc = malloc(sizeof(double) * 6 * (size_t)m->ncl);
     if (!uc)
@@ -173,6 +176,9 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->t_final = s->t;
     out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
     out->volume_rel_error = (mesh_volume(m, s->x) - s->V0) / s->V0;
+    /* the smooth volume against SPEC's 2 pi/3 (exact at the start, step.c) */
+    out->volume_smooth_rel_error =
+        s->substrate != SUBSTRATE_NONE ? droplet_volume_smooth(m, s->x) / (2 * M_PI / 3) - 1 : NAN;
     out->min_angle_deg = mesh_min_angle_deg(m, s->x);
     out->rcond = enhanced_system_rcond(&s->es); /* once, here: not every step */
     out->dense_n = s->es.n;
@@ -180,7 +186,7 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->h_l = out->h_u = out->h = out->theta_l_deg = out->theta_u_deg = nan;
     out->theta_macro_deg = out->theta_micro_deg = out->contact_radius = nan;
     out->contact_line_z = nan;
-    out->theta_micro_base_deg = nan;
+    out->theta_micro_base_deg = out->theta_micro_sheet_deg = nan;
     out->hoop_min = out->ripple_amplitude = out->ripple_smooth = out->ripple_rel = nan;
     out->wrinkled = 0;
     out->aspect_ratio = out->dtheta_rel = out->focal_length = nan;
@@ -207,7 +213,8 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->theta_u_deg = mt.theta_u * DEG;
     out->theta_macro_deg = mt.theta_macro * DEG;
     out->theta_micro_base_deg = mt.theta_micro * DEG;
-    out->theta_micro_deg = scene_micro_angle_substrate(s);
+    out->theta_micro_deg = scene_micro_angle_substrate(s, 0);
+    out->theta_micro_sheet_deg = scene_micro_angle_substrate(s, 1);
     if (s->sheet)
         measure_ripples(s, mt.contact_radius, out);
     out->contact_radius = mt.contact_radius;
@@ -257,6 +264,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "theta_macro_deg", sum->theta_macro_deg);
     out_json_num(&j, "theta_micro_deg", sum->theta_micro_deg);
     out_json_num(&j, "theta_micro_base_deg", sum->theta_micro_base_deg);
+    out_json_num(&j, "theta_micro_sheet_deg", sum->theta_micro_sheet_deg);
     if (s->sheet) {
         out_json_num(&j, "hoop_stress_min", sum->hoop_min);
         out_json_num(&j, "ripple_amplitude", sum->ripple_amplitude);
@@ -274,6 +282,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "dtheta_rel", sum->dtheta_rel);
     out_json_num(&j, "focal_length", sum->focal_length);
     out_json_num(&j, "volume_rel_error", sum->volume_rel_error);
+    out_json_num(&j, "volume_smooth_rel_error", sum->volume_smooth_rel_error);
     out_json_num(&j, "energy", sum->energy);
     out_json_num(&j, "max_energy_increase", sum->max_energy_increase);
     out_json_num(&j, "max_energy_increase_remesh", sum->max_energy_increase_remesh);
