@@ -7,7 +7,8 @@
 #   make bench      hyperfine benchmarks -> results/bench/
 #   make validate   long validations (convergence studies)
 #   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
-#   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / figures
+#   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / study-figures
+#   make fig1 ... fig9, figures, figures-paper   the paper's figures (mk/figures.mk)
 #                                                   studies and figures -> results/
 #   make clean
 
@@ -41,7 +42,7 @@ BENCH_BIN := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
 LIB       := $(BUILD)/libdropsheet.a
 HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
-.PHONY: all run test asan bench validate meshes figures deps deps-bench clean \
+.PHONY: all run test asan bench validate meshes study-figures deps deps-bench clean \
         clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study
 .DELETE_ON_ERROR:
 
@@ -132,9 +133,12 @@ speed-accuracy: deps-bench
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/speed_accuracy.sh
 
-# Figures from those tables (gnuplot).
-figures: deps-bench
+# Plots of the study tables above (gnuplot): coupling radius, speed-accuracy, ...
+study-figures: deps-bench
 	@sh scripts/figures.sh
+
+# The paper's figures: make fig1 ... fig9, figures, figures-paper (mk/figures.mk).
+include mk/figures.mk
 
 meshes:
 	@sh scripts/install-deps.sh meshes

@@ -20,6 +20,7 @@ typedef struct ds_params {
     double thickness;       /* sheet thickness d (units of R0), > 0 */
     double strain;          /* final strain e for isotropic/uniaxial, 0 <= e < 1 */
     int lateral;            /* LATERAL_* for uniaxial */
+    int grips_sliding;      /* uniaxial x-edges: 0 clamped in y (default), 1 sliding in y */
     double tension;         /* constant sheet tension T for protocol tension, > 0 */
     int mode_l;             /* free-drop spherical-harmonic degree l >= 2 */
     double amplitude;       /* free-drop relative amplitude, |A| < 0.5 */

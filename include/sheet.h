@@ -37,9 +37,10 @@ enum sheet_model {
 /* How the x-edges (x = +-2) of a uniaxially stretched sheet hold the sheet in
  * y.  CLAMPED (the default, the paper's grips): y follows the lateral rule
  * (fixed for lateral clamped and free, contracted for controlled).  SLIDING
- * (validation only): the x-edges are free in y, one vertex per x-edge (the
- * one nearest y = 0) is held at its reference y against rigid translation;
- * then an unloaded sheet with free lateral edges is exactly homogeneous. */
+ * (--grips sliding): the x-edges are free in y, one vertex per x-edge (the
+ * one nearest y = 0) is held at its reference y against rigid translation,
+ * corners of held lateral edges follow the lateral rule; then an unloaded
+ * sheet with free lateral edges is exactly homogeneous. */
 enum sheet_grips { SHEET_GRIPS_CLAMPED = 1, SHEET_GRIPS_SLIDING };
 
 /* Boundary sides of the rectangular reference sheet (bit flags; a corner
@@ -92,6 +93,9 @@ typedef struct sheet_relax_work {
     unsigned char *frozen_factored; /* ... for this mask (3 nv) */
     double *n_ref;     /* 3 nt: reference triangle normals (fold check) */
     const double *prox_c, *prox_x; /* implicit-Euler term of the running relaxation */
+    int newton_exact;  /* assemble the exact element Hessians (no projection) */
+    double lm_mu;      /* Levenberg-Marquardt shift of the exact Newton matrix,
+                          kept from call to call (0: plain Newton) */
 } sheet_relax_work;
 
 typedef struct sheet_sim {
@@ -100,7 +104,7 @@ typedef struct sheet_sim {
     int model;             /* SHEET_MODEL_* */
     int protocol;          /* PROTO_* of the run */
     int lateral;           /* LATERAL_* (uniaxial) */
-    int grips;             /* SHEET_GRIPS_* (uniaxial), CLAMPED after init */
+    int grips;             /* SHEET_GRIPS_* (uniaxial), from --grips */
     double kS, kA, kb;     /* Skalak and bending moduli (SPEC section 1) */
     double tension;        /* T of the tension model */
     double nu_lateral;     /* Poisson ratio of the controlled lateral edges */
@@ -192,6 +196,9 @@ typedef struct sheet_relax_opts {
      * result solves xi_sh A (x - x_ref) / dt = f_sheet(x) + f_ext */
     const double *prox_c; /* nv */
     const double *prox_x; /* 3 nv */
+    int levenberg;     /* 1: Levenberg-Marquardt steps on the exact Newton
+                          matrix first (the projected one if the shift
+                          outgrows the matrix); 0: projected Newton only */
 } sheet_relax_opts;
 
 typedef struct sheet_relax_stats {
@@ -210,7 +217,8 @@ typedef struct sheet_relax_stats {
     double wall_s;
 } sheet_relax_stats;
 
-/* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1, static (no prox). */
+/* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1, static (no prox),
+ * levenberg 1. */
 sheet_relax_opts sheet_relax_opts_default(void);
 
 /* Bring the free components of s->x (not prescribed by s->fixed, not held

@@ -1,9 +1,10 @@
 #!/bin/sh
 # Install the Debian packages dropsheet needs, if any are missing.
-# Usage: scripts/install-deps.sh [build|bench|meshes|all]
+# Usage: scripts/install-deps.sh [build|bench|meshes|figures|all]
 #   build   compiler, OpenMP-built OpenBLAS, LAPACKE (make, make run, make test)
 #   bench   + hyperfine, gnuplot (make bench, make figures)
 #   meshes  + gmsh (make meshes; running never needs gmsh)
+#   figures + python3-matplotlib, python3-numpy (make fig1 ... fig9, make figures)
 set -eu
 what=${1:-build}
 pkgs="gcc make libopenblas-openmp-dev liblapacke-dev"
@@ -11,8 +12,9 @@ case "$what" in
   build) ;;
   bench) pkgs="$pkgs hyperfine gnuplot-nox" ;;
   meshes) pkgs="$pkgs gmsh" ;;
-  all) pkgs="$pkgs hyperfine gnuplot-nox gmsh" ;;
-  *) echo "install-deps: unknown set '$what' (build|bench|meshes|all)" >&2; exit 2 ;;
+  figures) pkgs="$pkgs python3-matplotlib python3-numpy" ;;
+  all) pkgs="$pkgs hyperfine gnuplot-nox gmsh python3-matplotlib python3-numpy" ;;
+  *) echo "install-deps: unknown set '$what' (build|bench|meshes|figures|all)" >&2; exit 2 ;;
 esac
 missing=""
 for p in $pkgs; do

@@ -326,6 +326,7 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_num(j, "thickness", p->thickness);
     out_json_num(j, "strain", p->strain);
     out_json_str(j, "lateral", params_lateral_name(p->lateral));
+    out_json_str(j, "grips", p->grips_sliding ? "sliding" : "clamped");
     out_json_num(j, "tension", p->tension);
     out_json_int(j, "mode", p->mode_l);
     out_json_num(j, "amplitude", p->amplitude);

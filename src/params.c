@@ -269,6 +269,13 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         p->strain_rate = x;
         return check_range(o, v, x > 0.0, "> 0", err);
     }
+    if (strcmp(o, "--grips") == 0) {
+        if (strcmp(v, "clamped") == 0 || strcmp(v, "sliding") == 0) {
+            p->grips_sliding = strcmp(v, "sliding") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --grips: unknown grips '%s' (clamped, sliding)", v);
+    }
     if (strcmp(o, "--factor") == 0) {
         if (strcmp(v, "reuse") == 0 || strcmp(v, "fresh") == 0) {
             p->factor_fresh = strcmp(v, "fresh") == 0;

@@ -125,7 +125,7 @@ int sheet_sim_init_mesh(sheet_sim *s, const ds_params *p, mesh *m, ds_err *err)
     s->nt = s->m.nt;
     s->protocol = p->protocol;
     s->lateral = p->lateral;
-    s->grips = SHEET_GRIPS_CLAMPED;
+    s->grips = p->grips_sliding ? SHEET_GRIPS_SLIDING : SHEET_GRIPS_CLAMPED;
     s->nu_lateral = p->poisson;
     s->xi_sh = p->xi_sh;
     int rc = set_model(s, p, err);
@@ -217,8 +217,9 @@ static void prescribe_uniaxial(const sheet_sim *s, double e, double *xb, unsigne
             continue; /* free lateral edge: traction free */
         prescribe(xb, mask, v, 0, (1.0 + e) * X[0]);
         prescribe(xb, mask, v, 2, X[2]);
+        int on_y = (s->side[v] & (SIDE_YMIN | SIDE_YMAX)) != 0;
         int y_held = !on_x || s->grips == SHEET_GRIPS_CLAMPED || v == anchor[0] ||
-                     v == anchor[1];
+                     v == anchor[1] || (on_y && lateral_held); /* held corners */
         if (y_held)
             prescribe(xb, mask, v, 1, (1.0 + ey) * X[1]);
     }

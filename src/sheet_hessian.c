@@ -8,7 +8,8 @@
  *    positive semi-definite parts (S as a 2x2, CC as a 3x3 matrix), which
  *    changes nothing for stretched triangles and keeps the matrix positive
  *    semi-definite where the sheet is compressed (where the exact Hessian is
- *    indefinite and Newton would climb).
+ *    indefinite and Newton would climb); with s->rw.newton_exact set they
+ *    are not (sheet_relax's Levenberg-Marquardt steps shift it instead).
  *  - hinges (bending): F_b = k sum (1 - n1.n2) = (k/2) sum |n1 - n2|^2, a
  *    sum of squares, so the Gauss-Newton matrix k J^T J (J = d(n1-n2)/dx) is
  *    positive semi-definite and exact on a flat sheet. */
@@ -155,8 +156,10 @@ static void triangle_hessian(const sheet_sim *s, const double *x, int t, double 
         tension_law(s->tension, C11, C12, C22, S, CC);
     else
         skalak_law(s->kS, s->kA, C11, C12, C22, S, CC);
-    psd_project(2, S);
-    psd_project(3, CC);
+    if (!s->rw.newton_exact) {
+        psd_project(2, S);
+        psd_project(3, CC);
+    }
     /* M[k][a][i] = d v(C)_a / d x_{k,i} */
     double M[3][3][3], CM[3][3][3];
     for (int k = 0; k < 3; k++)

@@ -150,7 +150,7 @@ int sheet_relax_work_init(sheet_sim *s, ds_err *err)
 
 sheet_relax_opts sheet_relax_opts_default(void)
 {
-    sheet_relax_opts o = {1e-8, 0.0, 100, 1, NULL, NULL};
+    sheet_relax_opts o = {1e-8, 0.0, 100, 1, NULL, NULL, 1};
     return o;
 }
 
@@ -282,6 +282,48 @@ static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_s
     return -1;
 }
 
+/* One Levenberg-Marquardt step on the exact Newton matrix H (element
+ * Hessians not projected, indefinite where the sheet is compressed):
+ * solve (H + mu I) step = f with the shift mu kept from the last step;
+ * while H + mu I is not positive definite, or its step fails the energy
+ * test within four halvings, mu grows tenfold (from 1e-8 of the largest
+ * diagonal entry); after a full step it shrinks tenfold (to 0 below that
+ * floor).  The projected matrix is a safe but stiff model of a slack sheet
+ * (its Newton iteration converges linearly there); the shifted exact one
+ * is a trust-region model that converges quadratically near the minimum.
+ * Returns 0 (a step taken) or -1 (mu outgrew the matrix: mu is reset). */
+static int levenberg_step(sheet_sim *s, const double *f_ext, double *E, double *Es, double *r,
+                          sheet_relax_stats *st)
+{
+    sheet_relax_work *w = &s->rw;
+    for (;;) {
+        w->newton_exact = 1;
+        double dmax = assemble_newton_matrix(s, s->x, w->lm_mu);
+        w->newton_exact = 0;
+        double mu_floor = 1e-8 * dmax;
+        st->factorizations++;
+        w->factor_valid = 0;
+        if (sheet_chol_factor(&w->chol) == 0) {
+            w->factor_valid = 1;
+            memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
+            solve_step(s, f_ext);
+            int bt = st->backtracks;
+            if (line_search(s, f_ext, E, Es, r, 4, st) == 0) {
+                if (st->backtracks == bt) /* a full step: trust the model more */
+                    w->lm_mu = w->lm_mu < 10.0 * mu_floor ? 0.0 : 0.1 * w->lm_mu;
+                return 0;
+            }
+            w->factor_valid = 0;
+        }
+        st->shifts++;
+        w->lm_mu = w->lm_mu < mu_floor ? mu_floor : 10.0 * w->lm_mu;
+        if (w->lm_mu > dmax) {
+            w->lm_mu = 0.0;
+            return -1;
+        }
+    }
+}
+
 /* A chord step with the kept factor: one trial at full length.  The factor
  * stays in use only while it at least halves the residual. */
 static void chord_step(sheet_sim *s, const double *f_ext, double *E, double *Es,
@@ -313,7 +355,7 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
     w->prox_x = o.prox_x;
     double Es, E = total_energy(s, s->x, f_ext, w->f, &Es);
     st.energy_start = E;
-    int rc = DS_OK;
+    int rc = DS_OK, levenberg = o.levenberg;
     for (;;) {
         double r = residual(s, w->f, f_ext);
         st.residual = r;
@@ -336,6 +378,13 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
         if (o.reuse_factor && w->factor_valid && !memcmp(w->frozen, w->frozen_factored, n3)) {
             chord_step(s, f_ext, &E, &Es, &st);
             continue;
+        }
+        if (levenberg) {
+            if (levenberg_step(s, f_ext, &E, &Es, &r, &st) == 0) {
+                st.iterations++;
+                continue;
+            }
+            levenberg = 0; /* the projected matrix for the rest of this call */
         }
         if (factorize(s, &st) != 0) {
             rc = ds_fail(err, DS_ENUMERIC, "sheet_relax: Newton matrix not factorisable");

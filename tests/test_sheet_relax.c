@@ -276,6 +276,80 @@ done:
     sheet_sim_free(&s);
 }
 
+/* ---- (g) Levenberg-Marquardt steps on a slack sheet ---- */
+
+/* The droplet's sheet step where the projected Newton matrix stalls:
+ * uniaxial e = 0.15 with free lateral edges (slack, compressed near the
+ * grips), a droplet-like load (Laplace pressure 2 down on r < 1, the line's
+ * pull 1 per length up along r = 1, balanced) and the implicit-Euler
+ * friction term of a step dt = 5e-3.  From the same start both solvers
+ * must reach the same state: each stops at |f| <= rtol f_scale, so the two
+ * differ by at most 2 rtol f_scale / c_min in the metric of the step
+ * matrix, c_min the smallest friction term (the step's energy is convex
+ * about its minimum with at least that curvature).  Iteration counts are
+ * deterministic and compared; wall times only printed. */
+static void levenberg_matches_projected_newton(void)
+{
+    sheet_sim s;
+    if (!testsheet_open(&s, PROTO_UNIAXIAL, LATERAL_FREE, 0))
+        return;
+    const int n3 = 3 * s.nv;
+    double *f = calloc((size_t)n3, sizeof *f), *x0 = malloc(sizeof(double) * n3),
+           *x1 = malloc(sizeof(double) * n3), *c = malloc(sizeof(double) * s.nv);
+    sheet_relax_opts o = sheet_relax_opts_default();
+    o.max_iter = 400;
+    sheet_relax_stats st1, stp;
+    sheet_set_strain(&s, 0.0);
+    double h = mesh_mean_edge(&s.m, s.x_ref), c_min = INFINITY, dt = 5e-3;
+    double up = 0.0, down = 0.0; /* the ring's share of area / h: balance it */
+    for (int v = 0; v < s.nv; v++) {
+        double r = hypot(s.x[3 * v], s.x[3 * v + 1]), A = s.friction[v] / s.xi_sh;
+        down += r < 1.0 ? 2.0 * A : 0.0;
+        up += fabs(r - 1.0) < 0.5 * h ? A / h : 0.0;
+    }
+    for (int v = 0; v < s.nv; v++) {
+        double r = hypot(s.x[3 * v], s.x[3 * v + 1]), A = s.friction[v] / s.xi_sh;
+        f[3 * v + 2] = (r < 1.0 ? -2.0 * A : 0.0) + (fabs(r - 1.0) < 0.5 * h ? A / h * down / up : 0.0);
+        c[v] = s.friction[v] / dt;
+        if (!s.fixed[3 * v + 2])
+            c_min = fmin(c_min, c[v]);
+    }
+    memcpy(x0, s.x, sizeof(double) * n3);
+    o.prox_c = c;
+    o.prox_x = x0;
+    o.rtol = 1e-7;
+    o.max_iter = 4000;
+    o.levenberg = 1;
+    s.rw.factor_valid = 0;
+    if (!testsheet_relax(&s, NULL, f, &o, &st1, "levenberg_step"))
+        goto done;
+    memcpy(x1, s.x, sizeof(double) * n3);
+    memcpy(s.x, x0, sizeof(double) * n3);
+    o.levenberg = 0;
+    s.rw.factor_valid = 0;
+    if (!testsheet_relax(&s, NULL, f, &o, &stp, "projected_newton_step"))
+        goto done;
+    double dx = 0.0, zmin = 0.0;
+    for (int i = 0; i < n3; i++) {
+        dx = fmax(dx, fabs(x1[i] - s.x[i]));
+        if (i % 3 == 2)
+            zmin = fmin(zmin, x1[i]);
+    }
+    double bound = 2.0 * o.rtol * fmax(st1.f_scale, stp.f_scale) / c_min;
+    check(dx <= bound && st1.iterations < stp.iterations, "levenberg_matches_projected_newton",
+          "free lateral edges e = 0, droplet-like load, dt %.0e: max |dx| %.2e <= %.2e "
+          "(2 rtol f_scale / c_min); Levenberg %d iterations (%d factorisations, %d shifts, "
+          "%.3f s), projected Newton %d (%d, %.3f s); deepest z %.4f",
+          dt, dx, bound, st1.iterations, st1.factorizations, st1.shifts, st1.wall_s,
+          stp.iterations, stp.factorizations, stp.wall_s, zmin);
+done:
+    free(f);
+    free(x0);
+    free(x1);
+    free(c);
+    sheet_sim_free(&s);
+}
+
 int main(void)
 {
     newton_matrix_matches_force_differences();
@@ -284,5 +358,6 @@ int main(void)
     relax_energy_decreases_monotonically();
     for (int fine = 0; fine < 2; fine++)
         warm_started_relax_is_fast(fine);
+    levenberg_matches_projected_newton();
     return test_summary();
 }
