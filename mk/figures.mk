@@ -30,11 +30,12 @@ sweep-clamped sweep-micro sweep-isotropic sweep-uniaxial: sweep-%: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/sweep.sh results/$*/$(RUNS_TXT) $(JOBS)
 
-# All studies as one queue (the long uniaxial runs first) keeps JOBS busy.
+# All studies as one queue keeps JOBS busy (uniaxial last: its free-edge
+# runs are the long ones, so a shared machine gets the other figures first).
 sweeps: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
-	@cat results/uniaxial/$(RUNS_TXT) results/isotropic/$(RUNS_TXT) results/clamped/$(RUNS_TXT) \
-	  results/micro/$(RUNS_TXT) | sh scripts/sweep.sh - $(JOBS)
+	@cat results/isotropic/$(RUNS_TXT) results/clamped/$(RUNS_TXT) results/micro/$(RUNS_TXT) \
+	  results/uniaxial/$(RUNS_TXT) | sh scripts/sweep.sh - $(JOBS)
 
 fig1 fig2: deps-figures
 	@$(FIGPY) $@

@@ -72,7 +72,13 @@ class Run:
 
     @property
     def ok(self):
-        return self.summary is not None
+        """A state to draw: the run finished (exit 0).  Failed runs (exit 3,
+        last good state kept) are not drawn but named in the legend."""
+        return self.summary is not None and self.rc == 0
+
+    @property
+    def failed(self):
+        return self.summary is not None and self.rc not in (0, None)
 
     @property
     def equilibrium(self):
@@ -129,6 +135,9 @@ def series(ax, xs, ys, runs, color, marker="o", label=None, ls="-"):
 def hollow_legend(ax, runs, **kw):
     if any(r.ok and not r.equilibrium for r in runs):
         ax.plot([], [], "o", mfc="none", color="gray", label=HOLLOW_NOTE)
+    for r in runs:
+        if r.failed:
+            ax.plot([], [], "x", color="red", label="failed (exit %d, not drawn): %s" % (r.rc, os.path.basename(r.out)))
     ax.legend(**kw)
 
 
@@ -137,7 +146,7 @@ def save(fig, name, rset):
     os.makedirs(d, exist_ok=True)
     for ext in ("png", "pdf"):
         p = os.path.join(d, "%s.%s" % (name, ext))
-        fig.savefig(p + ".tmp." + ext, dpi=150, bbox_inches="tight")
+        fig.savefig(p + ".tmp." + ext, dpi=150, bbox_inches=None if name.startswith("fig3") else "tight")
         os.replace(p + ".tmp." + ext, p)
     print("figures: %s/%s.png" % (d, name))
     plt.close(fig)
@@ -239,16 +248,21 @@ def clamped_run(runs, d, th):
 
 
 def draw_scene(ax, run, vmin, vmax, cmap="coolwarm"):
+    """Cutaway through the droplet centre: the back half (y > 0) of sheet and
+    droplet, seen from the front, so the lens profile shows."""
     xs, ts, arr = read_vtu(os.path.join(run.out, "sheet_final.vtu"))
-    xd, td, arrd = read_vtu(os.path.join(run.out, "drop_final.vtu"))
+    xd, td, _ = read_vtu(os.path.join(run.out, "drop_final.vtu"))
     dz = arr["vertical_displacement"]
+    ts = ts[(xs[ts][:, :, 1].mean(axis=1) > 0) & (np.abs(xs[ts][:, :, 0]).max(axis=1) < 1.65) &
+            (xs[ts][:, :, 1].max(axis=1) < 1.65)]
+    td = td[xd[td][:, :, 1].mean(axis=1) > 0]
     norm = plt.Normalize(vmin, vmax)
     col = plt.get_cmap(cmap)(norm(dz[ts].mean(axis=1)))
-    ax.add_collection3d(Poly3DCollection(xs[ts], facecolors=col, edgecolor="none", lw=0))
-    ax.add_collection3d(Poly3DCollection(xd[td], facecolor=(0.55, 0.75, 1.0, 0.35), edgecolor=(0.2, 0.35, 0.8, 0.25), lw=0.2))
-    ax.set_xlim(-2, 2); ax.set_ylim(-2, 2); ax.set_zlim(-0.8, 1.2)
-    ax.set_box_aspect((4, 4, 2))
-    ax.view_init(elev=14, azim=-60)
+    ax.add_collection3d(Poly3DCollection(xs[ts], facecolors=col, edgecolor=(0.3, 0.3, 0.3, 0.15), lw=0.2))
+    ax.add_collection3d(Poly3DCollection(xd[td], facecolor=(0.55, 0.75, 1.0, 0.12), edgecolor=(0.1, 0.25, 0.75, 0.55), lw=0.3))
+    ax.set_xlim(-1.6, 1.6); ax.set_ylim(0, 1.6); ax.set_zlim(-0.6, 1.0)
+    ax.set_box_aspect((3.2, 1.6, 1.6))
+    ax.view_init(elev=22, azim=-90)
     ax.set_axis_off()
 
 
@@ -261,7 +275,7 @@ def fig3(rset):
         if r and r.ok and os.path.exists(os.path.join(r.out, "sheet_final.vtu")):
             vals.append(np.abs(read_vtu(os.path.join(r.out, "sheet_final.vtu"))[2]["vertical_displacement"]).max())
     vmax = max(vals) if vals else 1.0
-    fig = plt.figure(figsize=(13, 7.5))
+    fig = plt.figure(figsize=(15, 6.5))
     for k, ((d, th), r) in enumerate(zip(panels, have)):
         ax = fig.add_subplot(2, 3, k + 1, projection="3d")
         if not (r and r.ok):
@@ -270,9 +284,10 @@ def fig3(rset):
         ax.set_title(r"$d/R_0$ = %g, $\theta_{eq}$ = %g$^\circ$%s" % (d, th, "" if r.equilibrium else "\n(NOT at equilibrium)"),
                      fontsize=11)
     sm = plt.cm.ScalarMappable(cmap="coolwarm", norm=plt.Normalize(-vmax, vmax))
-    cb = fig.colorbar(sm, ax=fig.axes, shrink=0.6, pad=0.02)
+    cb = fig.colorbar(sm, cax=fig.add_axes([0.9, 0.2, 0.012, 0.55]))
     cb.set_label(r"sheet vertical displacement $\Delta z / R_0$")
-    fig.suptitle("Clamped sheet at equilibrium (%s meshes; matplotlib 3D render of sheet_final.vtu / drop_final.vtu)\n"
+    fig.subplots_adjust(wspace=0.0, hspace=0.0, left=0.0, right=0.88)
+    fig.suptitle("Clamped sheet (%s meshes; matplotlib 3D render of sheet_final.vtu / drop_final.vtu, cut at y = 0)\n"
                  "top: %s = 90%s, d varies; bottom: d = 0.01, %s varies" % (
                      "coarse" if rset == "coarse" else "fine", r"$\theta_{eq}$", r"$^\circ$", r"$\theta_{eq}$"), fontsize=11)
     save(fig, "fig3_snapshots", rset)
@@ -336,14 +351,13 @@ def profile_at(run):
 def fig6(rset):
     runs = load_runs("isotropic", rset)
     fig, axs = plt.subplots(1, 2, figsize=(12, 4.8))
-    cmap = plt.get_cmap("viridis")
     es = [0, 0.01, 0.02, 0.05]
     for k, e in enumerate(es):
         r = iso_run(runs, e)
         if not (r and r.ok):
             continue
         rr, trr, tpp = profile_at(r)
-        c = cmap(k / (len(es) - 0.5))
+        c = ("tab:purple", "tab:blue", "tab:green", "tab:orange")[k]
         lab = r"$\epsilon$ = %g%s" % (e, "" if r.equilibrium else " (not at equilibrium)")
         rc = r["contact_radius"]
         for ax, t in ((axs[0], tpp), (axs[1], trr)):
@@ -357,7 +371,7 @@ def fig6(rset):
         ax.set_xlabel(r"$r / R_0$"); ax.grid(alpha=0.3); ax.legend(fontsize=8, loc="upper left")
     r10 = iso_run(runs, 0.1)
     if r10 and r10.ok and os.path.exists(os.path.join(r10.out, "sheet_final.vtu")):
-        ins = axs[1].inset_axes([0.52, 0.08, 0.45, 0.38])
+        ins = axs[1].inset_axes([0.42, 0.45, 0.56, 0.3])
         cross_section(ins, r10)
         ins.set_title(r"$\epsilon$ = 0.1: cross-section y $\approx$ 0%s" % ("" if r10.equilibrium else " (not eq.)"), fontsize=7)
     fig.suptitle(r"Isotropic stretch, $d = 0.02R_0$, $\theta_{eq} = 90^\circ$ (%s meshes): azimuthally averaged sheet stress"
@@ -391,12 +405,13 @@ def fig7(rset):
             "\n" r"$n$ = 1.46, $R_1 = 1/\kappa_u$, $R_2 = -1/\kappa_l$ (circle fits), $h = h_l + h_u$",
             transform=ax.transAxes, ha="right", va="bottom", fontsize=8,
             bbox=dict(boxstyle="round", fc="white", ec="0.7"))
-    fs = [r["focal_length"] for r in rs if r.equilibrium]
-    if fs:
+    fs = [r["focal_length"] for r in rs]
+    f0 = [r["focal_length"] for r in rs if r.arg("strain") == 0]
+    if fs and f0:
         ax.set_title(r"Focal length against isotropic stretch, $d$ = 0.02, $\theta_{eq}$ = 90$^\circ$ (%s)"
-                     "\n" r"range over equilibria: %.3f-%.3f ($\pm$%.1f %% about the mean)"
+                     "\n" r"f from %.3f to %.3f: (max - min) / f($\epsilon$=0) = %.0f %%"
                      % ("coarse" if rset == "coarse" else "fine", min(fs), max(fs),
-                        100 * (max(fs) - min(fs)) / (max(fs) + min(fs))), fontsize=9)
+                        100 * (max(fs) - min(fs)) / f0[0]), fontsize=9)
     hollow_legend(ax, rs, loc="center right")
     save(fig, "fig7_focal", rset)
 

@@ -14,8 +14,9 @@
 # --threads $THREADS (default 1) unless its line sets --threads, and --quiet;
 # neither enters the key.  DIR/run.rc holds the exit status (0 ok, 3 a
 # numerical failure whose last good state is in DIR); DIR/run.log its stderr.
+# A run in progress holds DIR/run.lock; other sweeps skip it.
 # Environment: DROPSHEET (binary, default ./bin/dropsheet), THREADS, FORCE=1
-# (rerun even if finished).
+# (rerun even if finished, and break a stale lock).
 set -eu
 bin=${DROPSHEET:-./bin/dropsheet}
 
@@ -37,6 +38,12 @@ one() { # run one argument line unless finished with the same key
     return 0
   fi
   mkdir -p "$dir"
+  [ -n "${FORCE:-}" ] && rmdir "$dir/run.lock" 2> /dev/null
+  if ! mkdir "$dir/run.lock" 2> /dev/null; then # another sweep (or array task) runs it
+    echo "sweep: running elsewhere  $dir (a stale $dir/run.lock: remove it or FORCE=1)"
+    return 0
+  fi
+  trap 'rmdir "$dir/run.lock" 2> /dev/null' EXIT INT TERM
   rm -f "$dir/run.key" "$dir/run.rc"
   extra="--quiet"
   case " $line " in *" --threads "*|*" --threads="*) ;; *) extra="$extra --threads ${THREADS:-1}" ;; esac

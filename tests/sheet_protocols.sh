@@ -2,31 +2,37 @@
 # The paper's statements on the elastic-sheet scenes (issue: the elastic
 # sheet), coarse meshes, t_end 0.6: thicker sheets lift the droplet (h_l
 # falls, h_u rises, h changes little), theta_macro > theta_eq, theta_micro
-# ~ theta_eq; isotropic stretch e = 0.05 lifts it further; uniaxial e = 0.15
-# with clamped lateral edges elongates the footprint least (aspect < 1.06).
+# ~ theta_eq; isotropic stretch e = 0.05 lifts it further.  Uniaxial e = 0.15
+# (issue 10), settled (t_end 3: the mean contact angle changes < 0.1 deg over
+# the last tau0, results/uniaxial/): clamped lateral edges elongate the
+# footprint least (aspect < 1.06), controlled ones more, free ones (sliding
+# grips) most, each step by more than the pinning tolerance delta = |aspect
+# - 1| of the unstretched clamped scene, which is round by symmetry, so its
+# aspect ratio measures how much the sheet mesh pins the contact line.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 run() { # name args...
   n=$1; shift
-  "$bin" run "$@" --mesh coarse --t-end 0.6 --quiet --out "$tmp/$n" || echo "FAIL sheet_scene_$n: exit status $?"
+  "$bin" run "$@" --mesh coarse --t-end ${T:-0.6} --quiet --out "$tmp/$n" || echo "FAIL sheet_scene_$n: exit status $?"
 }
 run thin --protocol clamped --thickness 0.01 --theta-eq 90
 run thick --protocol clamped --thickness 0.045 --theta-eq 90
 run mid --protocol clamped --thickness 0.02 --theta-eq 90
 run iso --protocol isotropic --thickness 0.02 --theta-eq 90 --strain 0.05
-run uni --protocol uniaxial --lateral clamped --thickness 0.02 --theta-eq 90 --strain 0.15
-run unic --protocol uniaxial --lateral controlled --thickness 0.02 --theta-eq 90 --strain 0.15
-run unif --protocol uniaxial --lateral free --thickness 0.02 --theta-eq 90 --strain 0.15
-for n in thin thick mid iso uni unic unif; do
+T=2 run round --protocol clamped --thickness 0.02 --theta-eq 90 # reaches equilibrium, t ~ 1
+T=3 run uni --protocol uniaxial --lateral clamped --thickness 0.02 --theta-eq 90 --strain 0.15
+T=3 run unic --protocol uniaxial --lateral controlled --thickness 0.02 --theta-eq 90 --strain 0.15
+T=3 run unif --protocol uniaxial --lateral free --grips sliding --thickness 0.02 --theta-eq 90 --strain 0.15
+for n in thin thick mid iso round uni unic unif; do
   s="$tmp/$n/summary.json"
   [ -f "$s" ] || continue
   eval "hl_$n=$(num h_l $s) hu_$n=$(num h_u $s) h_$n=$(num h $s) tM_$n=$(num theta_macro_deg $s) tm_$n=$(num theta_micro_deg $s) ar_$n=$(num aspect_ratio $s) dv_$n=$(num volume_rel_error $s)"
 done
 awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_thin -v h2=$h_thick \
     -v tM1=$tM_thin -v tM2=$tM_thick -v tm1=$tm_thin -v tm2=$tm_thick -v hlm=$hl_mid -v hli=$hl_iso \
-    -v aru=$ar_uni -v arc=$ar_unic -v arf=$ar_unif -v dv1=$dv_thin -v dv2=$dv_thick 'BEGIN {
+    -v aru=$ar_uni -v arc=$ar_unic -v arf=$ar_unif -v ar0=$ar_round -v dv1=$dv_thin -v dv2=$dv_thick 'BEGIN {
   printf "%s clamped_thicker_sheet_lifts_droplet: d=0.01: h_l=%.4f h_u=%.4f h=%.4f; d=0.045: h_l=%.4f h_u=%.4f h=%.4f\n",
     (hl2 < hl1 && hu2 > hu1) ? "PASS" : "FAIL", hl1, hu1, h1, hl2, hu2, h2
   printf "%s clamped_total_height_changes_little: h %.4f -> %.4f (%.1f%%, < 10%%)\n",
@@ -40,14 +46,11 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
     (tm1 - 90 < 6 && 90 - tm1 < 6 && tm2 - 90 < 6 && 90 - tm2 < 6) ? "PASS" : "FAIL", tm1, tm2
   printf "%s isotropic_stretch_lifts_droplet: h_l %.4f (clamped d=0.02) -> %.4f (e=0.05)\n",
     (hli < 0.7 * hlm) ? "PASS" : "FAIL", hlm, hli
-  printf "%s uniaxial_clamped_lateral_least_elongated: aspect %.4f (clamped lateral, < 1.06) <= %.4f (controlled)\n",
-    (aru < 1.06 && aru <= arc) ? "PASS" : "FAIL", aru, arc
-  # free edges contract barely more than controlled ones (Skalak, C = 0.96:
-  # lambda_2 = 0.920 at lambda_1 = 1.15, against 1 - 0.49 e = 0.926), less
-  # than the ~2-4 % the sheet mesh pins the footprint by (docs/model.md):
-  # required is only that both elongate it more than clamped lateral edges
-  printf "%s uniaxial_free_lateral_elongates_more_than_clamped: aspect %.4f (free), %.4f (controlled) > %.4f (clamped)\n",
-    (arf > aru && arc > aru) ? "PASS" : "FAIL", arf, arc, aru
+  delta = ar0 > 1 ? ar0 - 1 : 1 - ar0
+  printf "%s uniaxial_clamped_lateral_least_elongated: aspect %.4f (clamped lateral, < 1.06), controlled %.4f more by > delta %.4f\n",
+    (aru < 1.06 && arc - aru > delta) ? "PASS" : "FAIL", aru, arc, delta
+  printf "%s uniaxial_free_lateral_elongates_most: aspect %.4f (free, sliding grips) > %.4f (controlled) by > delta %.4f\n",
+    (arf - arc > delta) ? "PASS" : "FAIL", arf, arc, delta
   printf "%s sheet_scenes_conserve_volume: relative volume error %.2e, %.2e (< 1e-6)\n",
     (dv1 < 1e-6 && -dv1 < 1e-6 && dv2 < 1e-6 && -dv2 < 1e-6) ? "PASS" : "FAIL", dv1, dv2
 }'
