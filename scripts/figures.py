@@ -9,7 +9,7 @@ scripts/sweep.sh.  A point is an equilibrium when the run exited 0 with
 "converged": true and the stretching had finished (t_final >= t_relax +
 strain / strain_rate); every other point is drawn hollow.  Images go to
 results/figures/figN_<name>.png and .pdf (the paper set: results/figures/paper/),
-the numbers behind them to results/<study>/table_<set>.csv.
+the numbers behind them to results/<study>/figtable_<set>.csv.
 """
 import argparse
 import csv
@@ -103,7 +103,7 @@ def load_runs(study, rset):
 
 
 def write_table(study, rset, runs, keys):
-    path = os.path.join("results", study, "table_%s.csv" % rset)
+    path = os.path.join("results", study, "figtable_%s.csv" % rset)
     cols = ["out", "exit", "converged", "equilibrium", "t_final", "steps", "wall_s"] + keys
     with open(path + ".tmp", "w", newline="") as f:
         w = csv.writer(f)

@@ -26,7 +26,9 @@ for set in coarse paper; do
   {
     echo "# theta_micro against theta_eq, d = 0.02, clamped (fig 5), $mesh meshes"
     for th in 30 45 60 75 90 105 120 135 150; do
-      echo "--protocol clamped --thickness 0.02 --theta-eq $th $common --out results/micro/${tag}_th${th}"
+      # 150 deg: the 90 deg start cap folds over (a triangle inverts) at the automatic step
+      dt=""; [ $th = 150 ] && dt=" --dt 0.001"
+      echo "--protocol clamped --thickness 0.02 --theta-eq $th $common$dt --out results/micro/${tag}_th${th}"
     done
   } > results/micro/$f
 
