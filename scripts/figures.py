@@ -429,7 +429,9 @@ def uni_run(runs, lat, e, grips="clamped", fallback=False):
 def fig8(rset, grips):
     runs = load_runs("uniaxial", rset)
     es = [0.05, 0.10, 0.15]
-    sel = {(lat, e): uni_run(runs, lat, e, grips, fallback=True) for lat in ("controlled", "free") for e in es}
+    # controlled edges: the grips do not matter (results/README.md), clamped ones drawn
+    sel = {(lat, e): uni_run(runs, lat, e, grips if lat == "free" else "clamped", fallback=True)
+           for lat in ("controlled", "free") for e in es}
     vmax = 0
     data = {}
     for k, r in sel.items():
@@ -452,8 +454,8 @@ def fig8(rset, grips):
             if os.path.exists(fp):
                 p = read_csv(fp)
                 ax.plot(np.append(p["x"], p["x"][0]), np.append(p["y"], p["y"][0]), "k-", lw=1)
-            ax.set_title(r"%s lateral edges, $\epsilon$ = %g, %s grips%s" % (
-                lat, e, r.args.get("grips", "clamped"), "" if r.equilibrium else "\n(NOT at equilibrium)"), fontsize=10)
+            ax.set_title(r"%s lateral edges, $\epsilon$ = %g" "\n" r"%s grips%s" % (
+                lat, e, r.args.get("grips", "clamped"), "" if r.equilibrium else ", NOT at equilibrium"), fontsize=9)
             if i == 0 and j == 0:
                 ax.annotate("", xy=(2.45, 0), xytext=(1.75, 0), arrowprops=dict(arrowstyle="<->", lw=2))
                 ax.text(2.1, 0.15, "stretch", ha="center", fontsize=8)
