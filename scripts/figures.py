@@ -330,7 +330,7 @@ def fig5(rset):
     ax.plot([20, 160], [20, 160], "k--", lw=1, label=r"$\theta_{micro} = \theta_{eq}$")
     ax.set_xlabel(r"$\theta_{eq}$ (deg)"); ax.set_ylabel(r"$\theta_{micro}$ (deg)")
     ax.set_xlim(20, 160); ax.set_ylim(20, 160); ax.grid(alpha=0.3)
-    hollow_legend(ax, rs, loc="upper left")
+    hollow_legend(ax, runs, loc="upper left", fontsize=8)
     ax.set_title(r"Microscopic contact angle, clamped, $d = 0.02R_0$ (%s meshes)" % ("coarse" if rset == "coarse" else "fine"), fontsize=10)
     save(fig, "fig5_theta_micro", rset)
 
@@ -412,7 +412,7 @@ def fig7(rset):
                      "\n" r"f from %.3f to %.3f: (max - min) / f($\epsilon$=0) = %.0f %%"
                      % ("coarse" if rset == "coarse" else "fine", min(fs), max(fs),
                         100 * (max(fs) - min(fs)) / f0[0]), fontsize=9)
-    hollow_legend(ax, rs, loc="center right")
+    hollow_legend(ax, runs, loc="center right", fontsize=8)
     save(fig, "fig7_focal", rset)
 
 
