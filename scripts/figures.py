@@ -527,14 +527,37 @@ def fig9(rset, grips):
     save(fig, "fig9_footprints", rset)
 
 
+def uniaxial_table(rset):
+    """The markdown table of results/README.md: aspect ratio / anisotropy per
+    lateral condition, grips and strain (scripts/figures.py uniaxial-table)."""
+    runs = load_runs("uniaxial", rset)
+    es = [0, 0.025, 0.05, 0.075, 0.1, 0.125, 0.15]
+    print("| lateral | grips | " + " | ".join("e = %g" % e for e in es) + " |")
+    print("| --- | --- | " + " | ".join("---" for e in es) + " |")
+    for lat in ("clamped", "controlled", "free"):
+        for g in ("clamped", "sliding"):
+            cells = []
+            for e in es:
+                r = uni_run(runs, lat, e, g)
+                if not (r and r.summary):
+                    cells.append("")
+                elif not r.ok:
+                    cells.append("exit %d" % r.rc)
+                else:
+                    cells.append("%.3f / %.3f%s" % (r["aspect_ratio"], r["dtheta_rel"],
+                                                    "" if r.equilibrium else " (t %.0f, not eq.)" % r["t_final"]))
+            if any(cells):
+                print("| %s | %s | %s |" % (lat, g, " | ".join(cells)))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("figure", choices=["fig%d" % i for i in range(1, 10)])
+    ap.add_argument("figure", choices=["fig%d" % i for i in range(1, 10)] + ["uniaxial-table"])
     ap.add_argument("--set", default="coarse", choices=["coarse", "paper"])
     ap.add_argument("--grips", default=os.environ.get("GRIPS", "clamped"), choices=["clamped", "sliding"],
                     help="grips of the uniaxial figures 8 and 9")
     a = ap.parse_args()
-    f = globals()[a.figure]
+    f = globals()[a.figure.replace("-", "_")]
     if a.figure in ("fig8", "fig9"):
         f(a.set, a.grips)
     else:
