@@ -496,25 +496,43 @@ static int solve_fresh(enhanced_system *s, double anorm, ds_err *err)
     return DS_OK;
 }
 
+/* dgecon / sgecon with work arrays at a fixed 64-byte alignment: OpenBLAS's
+ * vector kernels round by alignment, and the estimate must not depend on
+ * where the heap happens to put them (a resumed run repeats an uninterrupted
+ * one bitwise, checkpoint.h). */
+static double gecon_aligned(int n, const void *LU, int single, double anorm)
+{
+    size_t esz = single ? sizeof(float) : sizeof(double);
+    size_t wn = ((4 * (size_t)n * esz + 63) / 64) * 64;
+    size_t in = (((size_t)n * sizeof(lapack_int) + 63) / 64) * 64;
+    void *w = aligned_alloc(64, wn + in);
+    double rc = NAN;
+    if (!w)
+        return rc;
+    lapack_int *iw = (lapack_int *)((char *)w + wn);
+    if (single) {
+        float rcs = NAN;
+        LAPACKE_sgecon_work(LAPACK_COL_MAJOR, '1', n, LU, n, (float)anorm, &rcs, w, iw);
+        rc = rcs;
+    } else {
+        LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', n, LU, n, anorm, &rc, w, iw);
+    }
+    free(w);
+    return rc;
+}
+
 double enhanced_system_rcond(enhanced_system *s)
 {
     int n = s->n;
     double rc = NAN;
     if (n <= 0 || !s->K)
         return s->rcond = rc;
-    if (s->lu_kind == ES_LU_DOUBLE && s->lu_n == n) {
-        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, s->LU, n, s->lu_anorm, &rc);
-        return s->rcond = rc;
-    }
-    if (s->lu_kind == ES_LU_SINGLE && s->lu_n == n) {
-        float rcs = NAN;
-        LAPACKE_sgecon(LAPACK_COL_MAJOR, '1', n, s->LUs, n, (float)s->lu_anorm, &rcs);
-        return s->rcond = rcs;
-    }
-    if (s->k_factored) {
-        LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, s->K, n, s->lu_anorm, &rc);
-        return s->rcond = rc;
-    }
+    if (s->lu_kind == ES_LU_DOUBLE && s->lu_n == n)
+        return s->rcond = gecon_aligned(n, s->LU, 0, s->lu_anorm);
+    if (s->lu_kind == ES_LU_SINGLE && s->lu_n == n)
+        return s->rcond = gecon_aligned(n, s->LUs, 1, s->lu_anorm);
+    if (s->k_factored)
+        return s->rcond = gecon_aligned(n, s->K, 0, s->lu_anorm);
     /* no factors of this K: factor a copy, once */
     size_t nn = (size_t)n;
     double *A = malloc(sizeof(double) * nn * nn);
@@ -526,7 +544,7 @@ double enhanced_system_rcond(enhanced_system *s)
         if (info > 0)
             rc = 0;
         else if (info == 0)
-            LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', n, A, n, anorm, &rc);
+            rc = gecon_aligned(n, A, 0, anorm);
     }
     free(A);
     free(ip);
