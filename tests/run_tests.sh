@@ -9,7 +9,9 @@
 #   - it printed no PASS/FAIL line at all ("printed no check");
 #   - it exited with a non-zero status and printed no FAIL line;
 #   - it was killed by a signal (a crash: SIGSEGV, SIGABRT of a sanitizer ...);
-#   - it ran longer than DS_TEST_TIMEOUT seconds (default 1800: a hang);
+#   - it ran longer than DS_TEST_TIMEOUT seconds, if that is set (a hang;
+#     default none: the machine is shared and a wall-time limit would be a
+#     timing threshold in make test -- CI's own limit catches hangs);
 #   - a script wrote to stderr: a helper command of it failed (awk dividing
 #     by an empty field, a missing file, a program's error line that the
 #     script did not capture), so a check it meant to print may be missing.
@@ -19,7 +21,7 @@
 # it at a temporary one); DS_TEST_QUICK leaves out the long scene scripts.
 build=${1:-build}
 tdir=${DS_TESTS_DIR:-tests}
-limit=${DS_TEST_TIMEOUT:-1800}
+limit=${DS_TEST_TIMEOUT:-0}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 all="$work/all"
@@ -29,8 +31,8 @@ all="$work/all"
 # $work/out lacks, print everything, add it to the tally.
 judge() {
   name=$1 rc=$2 strict=$3
-  if [ "$rc" -eq 124 ]; then
-    echo "FAIL $name: timed out after $limit s (a hang?)" >> "$work/out"
+  if [ "$limit" != 0 ] && [ "$rc" -eq 124 ]; then
+    echo "FAIL $name: timed out after $limit s (DS_TEST_TIMEOUT; a hang?)" >> "$work/out"
   elif [ "$rc" -gt 128 ]; then
     echo "FAIL $name: crashed (killed by signal $((rc - 128)))" >> "$work/out"
   elif [ "$rc" -ne 0 ] && ! grep -q '^FAIL ' "$work/out"; then
@@ -51,7 +53,7 @@ for t in "$build"/tests/test_*; do
   name=$(basename "$t")
   echo "== $name"
   start=$(date +%s)
-  timeout "$limit" "$t" > "$work/out" 2> "$work/err"
+  timeout "$limit" "$t" > "$work/out" 2> "$work/err" # limit 0: none
   judge "$name" $? 0
   echo "   ($(( $(date +%s) - start )) s)"
 done
@@ -71,7 +73,7 @@ for s in $scripts; do
   fi
   echo "== $name"
   start=$(date +%s)
-  BUILD="$build" timeout "$limit" sh "$s" > "$work/out" 2> "$work/err"
+  BUILD="$build" timeout "$limit" sh "$s" > "$work/out" 2> "$work/err" # limit 0: none
   judge "$name" $? 1
   echo "   ($(( $(date +%s) - start )) s)"
 done
