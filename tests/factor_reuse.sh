@@ -44,6 +44,7 @@ compare() {
       ok = !bad && d < 1e-8
       if (need == "fallback") ok = ok && ms > 0 && mf == ms
       if (need == "mixed") ok = ok && ms > 0 && mf == 0
+      if (need == "reuses") ok = ok && nr > nf
       n = nf + nr; share = n > 0 ? 100 * nr / n : 0; per = nr > 0 ? gi / nr : 0
       printf "%s %s: largest relative difference %.2e (< 1e-8) in h_l, h_u, a, energy; %d of %d solves reused factors (%.0f %%), GMRES %d iterations (%.1f per reusing solve, at most %d); mixed: %d solves, %d corrections, %d fallbacks\n",
         ok ? "PASS" : "FAIL", name, d, nr, n, share, gi, per, gm, ms, mc, mf
@@ -67,6 +68,16 @@ for scene in "rigid --protocol rigid --theta-eq 60 --t-end 0.1" \
   compare "factor_reuse_${name}_default_vs_fresh" "$tmp/${name}_fresh/summary.json" \
     "$tmp/${name}_default/summary.json" ""
 done
+# Reuse must really run where the cost model says it pays: with --lu double
+# a fresh coarse solve costs ~10 GMRES iterations (src/system.c), the rigid
+# plane's reusing solves need ~7, so most solves must reuse.  (With the
+# default --lu mixed a fresh solve costs ~6 and the coarse sheet scenes above
+# rightly factor every solve; the old test's rigid "more reuses than fresh"
+# claim moved here.)
+run rigid_double_fresh --protocol rigid --theta-eq 60 --t-end 0.1 --lu double --factor fresh
+run rigid_double --protocol rigid --theta-eq 60 --t-end 0.1 --lu double
+compare factor_reuse_rigid_double_reuses "$tmp/rigid_double_fresh/summary.json" \
+  "$tmp/rigid_double/summary.json" reuses
 # the mixed path, and its fallback forced inside a run
 clamped="--protocol clamped --thickness 0.02 --t-end 0.1"
 run clamped_double $clamped --lu double
