@@ -49,6 +49,8 @@ typedef struct droplet_sim {
     double remesh_angle;  /* ... i.e. when the smallest angle falls below this (degrees) */
     int n_remesh;         /* redistributions so far */
     int remeshed_last;    /* the last step redistributed */
+    int n_retarget;       /* moves of the volume target V0 with the sag so far */
+    int retargeted_last;  /* the last step moved V0 */
     double *nbase;        /* 3nv: unit normal of the wetted base (into the substrate) */
     /* elastic sheet (SUBSTRATE_SHEET): after every droplet step, one
      * backward-Euler step of its friction dynamics (or a static relaxation)
@@ -103,5 +105,9 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
  * line of a slack sheet (free lateral edges) by ~0.1 while the cap above
  * it stays, and folds the cap's first row of triangles on the fine mesh. */
 #define SHEET_LOAD_RAMP 0.05
+/* relative drift of the smooth volume from 2 pi/3 that moves the polyhedron's
+ * target (src/step.c retarget_volume): 1e-4, i.e. lengths within 3e-5, well
+ * below the smooth volume's own error (8e-4 coarse, 1.3e-4 fine) */
+#define DS_VOLUME_RETARGET_TOL 1e-4
 
 #endif

@@ -50,8 +50,12 @@ double surface_extremum(const mesh *m, const double *x, const double c[3], const
         u0[q] = x[3 * v0 + q] - c[q];
     double s0 = u0[0] * e1[0] + u0[1] * e1[1] + u0[2] * e1[2];
     double t0 = u0[0] * e2[0] + u0[1] * e2[1] + u0[2] * e2[2];
-    /* the 12th smallest in-plane distance, then every vertex within it
-     * (ties included, so that the set does not depend on the order) */
+    /* the 12th smallest distance from the extremal vertex, then every vertex
+     * within it (ties included, so that the set does not depend on the
+     * order).  Distances in space, not in the plane: a cap beyond 90 deg
+     * overhangs its footprint, and in the plane the vertices next to the
+     * contact line lie as near the apex as its second ring (150 deg,
+     * coarse: two of the 12 at z = 0.04 put h_u 2.8 % high) */
     double dn[EXT_NFIT];
     int nn = 0;
     for (int v = 0; v < m->nv; v++) {
@@ -59,7 +63,7 @@ double surface_extremum(const mesh *m, const double *x, const double c[3], const
             continue;
         double s, t, z;
         plane_coords(x + 3 * v, c, n, e1, e2, s0, t0, &s, &t, &z);
-        double d = s * s + t * t;
+        double d = s * s + t * t + (z - zv) * (z - zv);
         if (nn == EXT_NFIT && d >= dn[EXT_NFIT - 1])
             continue;
         int pos = nn < EXT_NFIT ? nn : EXT_NFIT - 1; /* the slot filled (the last if full) */
@@ -77,7 +81,8 @@ double surface_extremum(const mesh *m, const double *x, const double c[3], const
         if (m->vclass[v] != vtx)
             continue;
         plane_coords(x + 3 * v, c, n, e1, e2, s0, t0, sx + nn, tx + nn, zx + nn);
-        if (sx[nn] * sx[nn] + tx[nn] * tx[nn] <= dn[EXT_NFIT - 1] * (1 + 1e-9))
+        double dz = zx[nn] - zv;
+        if (sx[nn] * sx[nn] + tx[nn] * tx[nn] + dz * dz <= dn[EXT_NFIT - 1] * (1 + 1e-9))
             nn++;
     }
     double L = sqrt(dn[EXT_NFIT - 1]); /* scale: the fit's radius */

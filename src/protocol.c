@@ -313,8 +313,9 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
                                s.max_shape_speed, vn_rms, v_line, lr, lx, ly};
         rc = csv_table_add_row(series, row, err);
-        /* redistribution steps change the discrete area at O(h^2): kept apart */
-        int remeshed = s.remeshed_last;
+        /* redistribution steps change the discrete area at O(h^2), re-targeted
+         * steps the volume: kept apart */
+        int remeshed = s.remeshed_last || s.retargeted_last;
         double de = s.energy - lp.e_prev;
         if (remeshed && de > lp.max_de_remesh)
             lp.max_de_remesh = de;

@@ -413,6 +413,25 @@ static void project_volume(droplet_sim *s)
     }
 }
 
+/* The polyhedron's target volume follows the sag of the smooth surface
+ * (docs/model.md section 7): the smooth volume, polyhedron + sag, is held at
+ * 2 pi/3.  The target is moved only in redistribution steps and when the
+ * smooth volume has drifted by more than DS_VOLUME_RETARGET_TOL, so that the
+ * dynamics steps in between keep descending; re-targeted steps are reported
+ * with the redistribution steps. */
+static void retarget_volume(droplet_sim *s)
+{
+    s->retargeted_last = 0;
+    if (s->substrate == SUBSTRATE_NONE)
+        return;
+    double Vexact = 2 * M_PI / 3, Vs = droplet_volume_smooth(&s->drop, s->x);
+    if (!isfinite(Vs) || (!s->remeshed_last && fabs(Vs - Vexact) <= DS_VOLUME_RETARGET_TOL * Vexact))
+        return;
+    s->V0 = mesh_volume(&s->drop, s->x) + (Vexact - Vs);
+    s->retargeted_last = 1;
+    s->n_retarget++;
+}
+
 static int check_state(droplet_sim *s, const double *xold, ds_err *err)
 {
     const mesh *m = &s->drop;
@@ -550,14 +569,16 @@ static int sheet_follow_droplet(droplet_sim *s, ds_err *err)
 typedef struct step_good {
     double max_speed, pressure, rcond, dt_last, max_shape_speed;
     double sheet_energy, sheet_strain;
-    int sheet_iterations, sheet_substeps, remeshed_last, n_remesh;
+    double V0;
+    int sheet_iterations, sheet_substeps, remeshed_last, n_remesh, retargeted_last, n_retarget;
 } step_good;
 
 static void keep_good(const droplet_sim *s, step_good *g)
 {
     *g = (step_good){s->max_speed, s->pressure, s->rcond, s->dt_last, s->max_shape_speed,
-                     s->sheet_energy, s->sheet ? s->sheet->strain : 0.0,
-                     s->sheet_iterations, s->sheet_substeps, s->remeshed_last, s->n_remesh};
+                     s->sheet_energy, s->sheet ? s->sheet->strain : 0.0, s->V0,
+                     s->sheet_iterations, s->sheet_substeps, s->remeshed_last, s->n_remesh,
+                     s->retargeted_last, s->n_retarget};
     memcpy(s->u_good, s->u, sizeof(double) * 3 * (size_t)s->drop.nv);
 }
 
@@ -577,6 +598,9 @@ static int roll_back(droplet_sim *s, const step_good *g, int sheet_moved, int rc
     s->sheet_substeps = g->sheet_substeps;
     s->remeshed_last = g->remeshed_last;
     s->n_remesh = g->n_remesh;
+    s->V0 = g->V0;
+    s->retargeted_last = g->retargeted_last;
+    s->n_retarget = g->n_retarget;
     if (s->sheet && sheet_moved) {
         memcpy(s->sheet->x, s->xsheet_old, sizeof(double) * 3 * (size_t)s->sheet->nv);
         s->sheet->strain = g->sheet_strain;
@@ -631,6 +655,7 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err)
         if (rc != DS_OK)
             return roll_back(s, &good, 1, rc);
     }
+    retarget_volume(s);
     project_volume(s);
     s->dt_last = dt;
     rc = check_state(s, xold, err);

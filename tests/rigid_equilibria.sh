@@ -4,27 +4,26 @@
 # "until equilibrium" (no --t-end; cap 50 tau0) must report converged: true,
 # and its cap must be the exact spherical cap of its Young angle:
 #   a^3 = 2 sin^3(th) / ((1-cos th)^2 (2+cos th)),  h = a (1-cos th)/sin th.
-# make test: 30 deg; tests/validate/rigid_sweep.sh: 30, 45, ..., 150.
-# (150 deg was in make test until the exact-volume change of the contact-line
-# accuracy work: the smooth volume now drifts +2.5 % at 150 deg and h is
-# +3.2 % off the exact cap, outside its band; an open finding, docs/model.md
-# "Exact volume", so it stays in the validation sweep, failing, until fixed.)  Coarse mesh.  Required: converged, the volume, the
+# make test: 30, 45, ..., 150 deg (36 s); RIGID_MESH=fine for the fine mesh
+# (tests/validate/rigid_sweep.sh).  (The 150 deg cap failed here for a
+# while: its smooth volume drifted +2.5 % and the height fit picked up
+# vertices of the overhang; docs/model.md "Exact volume".)  Required: converged, the volume, the
 # contact angle theta_micro within 2 deg of theta_eq (the contact line is
 # resolved by one row of triangles; the tolerance of rigid_caps.sh), and a
 # and h within the exact caps of theta_eq -/+ 2 deg, i.e. the shape is the
 # exact cap to the angular resolution of the coarse mesh.  That band widens
 # towards the extremes because a(theta) and h(theta) get steep: at 150 deg
-# a -1 deg angle error is +3 % in a (measured: theta_micro 148.95, a +3.0 %,
-# h +0.8 %); at 90 deg it is +-1.7 % (the 1 % of rigid_caps.sh holds there).
+# a -1 deg angle error is +3 % in a (measured: theta_micro 148.95, a +2.2 %,
+# h +0.05 %); at 90 deg it is +-1.7 % (the 1 % of rigid_caps.sh holds there).
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-angles=${RIGID_ANGLES:-30}
+angles=${RIGID_ANGLES:-30 45 60 75 90 105 120 135 150}
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 for th in $angles; do
   out="$tmp/r$th"
   start=$(date +%s)
-  "$bin" run --protocol rigid --theta-eq $th --mesh coarse --quiet --out "$out"
+  "$bin" run --protocol rigid --theta-eq $th --mesh ${RIGID_MESH:-coarse} --quiet --out "$out"
   rc=$?
   wall=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then echo "FAIL rigid_equilibrium_$th: exit status $rc"; continue; fi
