@@ -92,20 +92,11 @@ static int check_rs_args(char trans, int n, int nrhs, const void *LU, int lda, c
     return 0;
 }
 
-/* 1-based LAPACK pivots of the public face <-> 0-based ones inside. */
+/* 1-based LAPACK pivots of the public face, 0-based ones inside. */
 static void pivots_to_lapack(int n, int *ipiv)
 {
     for (int k = 0; k < n; k++)
         ipiv[k] += 1;
-}
-
-static int *pivots_from_lapack(int n, const int *ipiv)
-{
-    int *p = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
-    if (p)
-        for (int k = 0; k < n; k++)
-            p[k] = ipiv[k] - 1;
-    return p;
 }
 
 int dense_lu_dgetrf(int n, double *A, int lda, int *ipiv)
@@ -134,11 +125,7 @@ int dense_lu_dgetrs(char trans, int n, int nrhs, const double *LU, int lda, cons
     int rc = check_rs_args(trans, n, nrhs, LU, lda, ipiv, B, ldb);
     if (rc != 0 || n == 0 || nrhs == 0)
         return rc;
-    int *p = pivots_from_lapack(n, ipiv);
-    if (!p)
-        return -9;
-    getrs_d(trans == 'T' || trans == 't', n, nrhs, LU, lda, p, B, ldb);
-    free(p);
+    getrs_d(trans == 'T' || trans == 't', n, nrhs, LU, lda, ipiv, B, ldb);
     return 0;
 }
 
@@ -148,10 +135,6 @@ int dense_lu_sgetrs(char trans, int n, int nrhs, const float *LU, int lda, const
     int rc = check_rs_args(trans, n, nrhs, LU, lda, ipiv, B, ldb);
     if (rc != 0 || n == 0 || nrhs == 0)
         return rc;
-    int *p = pivots_from_lapack(n, ipiv);
-    if (!p)
-        return -9;
-    getrs_s(trans == 'T' || trans == 't', n, nrhs, LU, lda, p, B, ldb);
-    free(p);
+    getrs_s(trans == 'T' || trans == 't', n, nrhs, LU, lda, ipiv, B, ldb);
     return 0;
 }

@@ -14,12 +14,15 @@
  * A), applied to the columns [c0, c1).  Column by column, so a column is read
  * once for the whole block of interchanges (LAPACK's dlaswp goes swap by swap
  * across all columns). */
-static void LU_S(swap_rows)(LU_T *A, int lda, int c0, int c1, int k1, int k2, const int *piv)
+/* Row interchanges k1..k2-1 of columns c0..c1-1: row k with row piv[k] - base
+ * (base 0 inside the factorisation, 1 for LAPACK's pivots in getrs). */
+static void LU_S(swap_rows)(LU_T *A, int lda, int c0, int c1, int k1, int k2, const int *piv,
+                            int base)
 {
     for (int j = c0; j < c1; j++) {
         LU_T *a = A + (size_t)j * lda;
         for (int k = k1; k < k2; k++) {
-            int p = piv[k];
+            int p = piv[k] - base;
             if (p != k) {
                 LU_T t = a[k];
                 a[k] = a[p];
@@ -31,12 +34,12 @@ static void LU_S(swap_rows)(LU_T *A, int lda, int c0, int c1, int k1, int k2, co
 
 /* The same interchanges in reverse order (the inverse permutation). */
 static void LU_S(swap_rows_back)(LU_T *A, int lda, int c0, int c1, int k1, int k2,
-                                 const int *piv)
+                                 const int *piv, int base)
 {
     for (int j = c0; j < c1; j++) {
         LU_T *a = A + (size_t)j * lda;
         for (int k = k2 - 1; k >= k1; k--) {
-            int p = piv[k];
+            int p = piv[k] - base;
             if (p != k) {
                 LU_T t = a[k];
                 a[k] = a[p];
@@ -139,7 +142,7 @@ static void LU_S(panel)(int m, int n, LU_T *A, int lda, int *piv, int *info, int
     int n2 = n - n1;
     LU_T *A12 = A + (size_t)n1 * lda, *A21 = A + n1, *A22 = A12 + n1;
     LU_S(panel)(m, n1, A, lda, piv, info, base);
-    LU_S(swap_rows)(A, lda, n1, n, 0, n1, piv);
+    LU_S(swap_rows)(A, lda, n1, n, 0, n1, piv, 0);
     LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasNoTrans, CblasUnit, n1, n2, 1, A, lda,
             A12, lda);
     LU_GEMM(CblasColMajor, CblasNoTrans, CblasNoTrans, m - n1, n2, n1, -1, A21, lda, A12, lda, 1,
@@ -147,7 +150,7 @@ static void LU_S(panel)(int m, int n, LU_T *A, int lda, int *piv, int *info, int
     LU_S(panel)(m - n1, n2, A22, lda, piv + n1, info, base + n1);
     for (int k = n1; k < n; k++)
         piv[k] += n1;
-    LU_S(swap_rows)(A, lda, 0, n1, n1, n, piv);
+    LU_S(swap_rows)(A, lda, 0, n1, n1, n, piv, 0);
 }
 
 /* Inverse of the panel's unit lower triangle L11 (kb x kb) into W (leading
@@ -184,7 +187,7 @@ static void LU_S(update)(int n, LU_T *A, int lda, const int *piv, int k0, int kb
 {
     LIKWID_MARKER_START("dense_lu_update");
     int r1 = k0 + kb, w = c1 - c0;
-    LU_S(swap_rows)(A, lda, c0, c1, k0, r1, piv);
+    LU_S(swap_rows)(A, lda, c0, c1, k0, r1, piv, 0);
     LU_T *L11 = A + k0 + (size_t)k0 * lda, *U12 = A + k0 + (size_t)c0 * lda;
     const LU_T *B = U12;
     int ldb = lda;
@@ -300,20 +303,22 @@ static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
         /* the interchanges of later panels, applied to the finished L columns */
 #pragma omp for schedule(dynamic, 1)
         for (int k = 0; k < np - 1; k++)
-            LU_S(swap_rows)(A, lda, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv);
+            LU_S(swap_rows)(A, lda, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv, 0);
         free(T);
     }
     free(W);
     return info;
 }
 
-/* op(A) X = B with the factors: 'N' P^T L U, 'T' U^T L^T P.  One right-hand
- * side goes through TRSV (OpenBLAS's TRSM of one column is slower). */
-static void LU_S(getrs)(int trans, int n, int nrhs, const LU_T *LU, int lda, const int *piv,
+/* op(A) X = B with the factors: 'N' P^T L U, 'T' U^T L^T P, ipiv LAPACK's
+ * 1-based pivots as stored with the factors (no copy per solve: GMRES calls
+ * this every iteration).  One right-hand side goes through TRSV (OpenBLAS's
+ * TRSM of one column is slower). */
+static void LU_S(getrs)(int trans, int n, int nrhs, const LU_T *LU, int lda, const int *ipiv,
                         LU_T *B, int ldb)
 {
     if (!trans) {
-        LU_S(swap_rows)(B, ldb, 0, nrhs, 0, n, piv);
+        LU_S(swap_rows)(B, ldb, 0, nrhs, 0, n, ipiv, 1);
         if (nrhs == 1) {
             LU_TRSV(CblasColMajor, CblasLower, CblasNoTrans, CblasUnit, n, LU, lda, B, 1);
             LU_TRSV(CblasColMajor, CblasUpper, CblasNoTrans, CblasNonUnit, n, LU, lda, B, 1);
@@ -333,6 +338,6 @@ static void LU_S(getrs)(int trans, int n, int nrhs, const LU_T *LU, int lda, con
             LU_TRSM(CblasColMajor, CblasLeft, CblasLower, CblasTrans, CblasUnit, n, nrhs, 1, LU,
                     lda, B, ldb);
         }
-        LU_S(swap_rows_back)(B, ldb, 0, nrhs, 0, n, piv);
+        LU_S(swap_rows_back)(B, ldb, 0, nrhs, 0, n, ipiv, 1);
     }
 }
