@@ -151,15 +151,16 @@ static void conditioned_matrix(int n, double kappa, unsigned long long *st, doub
     free(s);
 }
 
-/* The enhanced system of the coarse clamped scene's first step (n = 1037):
- * K row-major is the column-major K^T; the physical solve K x = b is 'T'. */
-static void enhanced_matrix(double **K, double **b, int *n)
+/* The enhanced system of the coarse (n = 1037) or fine (n = 4092) clamped
+ * scene's first step: K row-major is the column-major K^T; the physical
+ * solve K x = b is 'T'. */
+static void enhanced_matrix(int fine, double **K, double **b, int *n)
 {
     ds_err err;
     memset(&err, 0, sizeof err);
     *K = *b = NULL;
-    if (bench_lu_enhanced(0, K, b, n, &err) != DS_OK)
-        check(0, "enhanced_matrix", "coarse clamped scene: %s", err.msg);
+    if (bench_lu_enhanced(fine, K, b, n, &err) != DS_OK)
+        check(0, "enhanced_matrix", "%s clamped scene: %s", fine ? "fine" : "coarse", err.msg);
 }
 
 /* An exactly zero column j, a zero row, an exact rank-one matrix: info as
@@ -317,7 +318,7 @@ int main(void)
     random_matrices(&st);
     double *K, *bK;
     int nK = 0;
-    enhanced_matrix(&K, &bK, &nK);
+    enhanced_matrix(0, &K, &bK, &nK);
     if (K)
         compare_with_twin("enhanced coarse", nK, K, bK);
     {
@@ -334,6 +335,15 @@ int main(void)
     bad_arguments();
     threads_give_same_factors(&st);
     mixed_precision(&st, K, bK, nK);
+    free(K);
+    free(bK);
+    /* the fine enhanced K (issue: the mixed path on the matrix the fine
+     * step factors): the twin's solution and the double acceptance */
+    enhanced_matrix(1, &K, &bK, &nK);
+    if (K) {
+        compare_with_twin("enhanced fine", nK, K, bK);
+        mixed("enhanced fine", 'T', nK, K, bK, 1e-12, 10, 1);
+    }
     free(K);
     free(bK);
     return test_summary();
