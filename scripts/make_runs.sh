@@ -4,11 +4,11 @@
 #   results/<study>/runs_paper.txt  the paper's meshes (make figures-paper)
 # One line of `dropsheet run` arguments per run, --out included; run them with
 # scripts/sweep.sh (here) or scripts/slurm/sweep.sbatch (a cluster).  Every
-# run has an explicit cap, --t-end 2 (tau0; uniaxial 3: the free lateral
+# run has an explicit cap, --t-end 5 (tau0; uniaxial 6: the free lateral
 # edges settle last), and stops earlier at equilibrium; the figures check
 # `converged` and that the stretching had finished.
 set -eu
-T_END=2
+T_END=5
 for set in coarse paper; do
   mesh=coarse; f=runs.txt; tag=coarse
   [ $set = paper ] && { mesh=fine; f=runs_paper.txt; tag=paper; }
@@ -45,7 +45,7 @@ for set in coarse paper; do
     echo "# uniaxial stretch along x, d = 0.02, theta_eq = 90 (figs 8, 9), $mesh meshes"
     echo "# grips clamped (x-edges held in y) for every e; sliding grips (x-edges free in y)"
     echo "# at e = 0.15 for all three and at every e for free lateral edges"
-    u="--protocol uniaxial --thickness 0.02 --theta-eq 90 --mesh $mesh --t-end 3" # slower to settle
+    u="--protocol uniaxial --thickness 0.02 --theta-eq 90 --mesh $mesh --t-end 6" # slower to settle
     for lat in clamped controlled free; do
       for e in 0.15 0.1 0.05 0 0.125 0.075 0.025; do
         echo "$u --lateral $lat --strain $e --grips clamped --out results/uniaxial/${tag}_${lat}_e${e}"
