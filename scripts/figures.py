@@ -322,11 +322,14 @@ def fig4(rset):
 
 def fig5(rset):
     runs = [r for r in load_runs("micro", rset)]
-    write_table("micro", rset, runs, ["theta_micro_deg", "theta_macro_deg", "h_l", "h_u"])
+    write_table("micro", rset, runs, ["theta_micro_deg", "theta_micro_sheet_deg", "theta_macro_deg", "h_l", "h_u"])
     rs = [r for r in runs if r.ok]
     fig, ax = plt.subplots(figsize=(5.5, 5))
     th = [r.arg("theta-eq") for r in rs]
-    series(ax, th, [r["theta_micro_deg"] for r in rs], rs, "tab:blue", "o", r"$\theta_{micro}$ (local tangents)")
+    series(ax, th, [r["theta_micro_deg"] for r in rs], rs, "tab:blue", "o",
+           r"$\theta_{micro}$ against the smoothed sheet plane (the constraint's)")
+    series(ax, th, [r["theta_micro_sheet_deg"] for r in rs], rs, "tab:red", "s",
+           r"$\theta_{micro}$ against the sheet's own triangles")
     ax.plot([20, 160], [20, 160], "k--", lw=1, label=r"$\theta_{micro} = \theta_{eq}$")
     ax.set_xlabel(r"$\theta_{eq}$ (deg)"); ax.set_ylabel(r"$\theta_{micro}$ (deg)")
     ax.set_xlim(20, 160); ax.set_ylim(20, 160); ax.grid(alpha=0.3)
