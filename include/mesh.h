@@ -92,6 +92,12 @@ void mesh_vertex_normals(const mesh *m, const double *x, double *n);
 /* Enclosed volume (1/3) sum over triangles of centroid . n area (closed meshes). */
 double mesh_volume(const mesh *m, const double *x);
 
+/* A vertex of the wetted base (contact line included). */
+static inline int vtx_is_base(const mesh *m, int i)
+{
+    return m->vclass[i] == VTX_BASE || m->vclass[i] == VTX_CONTACT;
+}
+
 /* Total area, or the area of triangles carrying tag (tag < 0: all). */
 double mesh_area(const mesh *m, const double *x, int tag);
 
@@ -103,6 +109,12 @@ void mesh_volume_gradient(const mesh *m, const double *x, double *g);
 
 /* Smallest interior angle of any triangle, in degrees. */
 double mesh_min_angle_deg(const mesh *m, const double *x);
+
+/* (x1 - x0) x (x2 - x0) of triangle t: twice its area along its normal. */
+void mesh_tri_cross(const mesh *m, const double *x, int t, double *c);
+
+/* Shortest edge length (INFINITY for a mesh without edges). */
+double mesh_min_edge(const mesh *m, const double *x);
 
 /* Mean edge length. */
 double mesh_mean_edge(const mesh *m, const double *x);

@@ -23,7 +23,6 @@
 #include <stdio.h>
 
 #include "common.h"
-#include "params.h"
 
 /* ---- directories and atomic files ---- */
 
@@ -69,7 +68,7 @@ int out_text_write(const char *dir, const char *name, const char *text, ds_err *
  *   out_json_begin(&j);
  *   out_json_str(&j, "protocol", "clamped");
  *   out_json_num(&j, "h_l", h_l);
- *   out_json_inputs(&j, p);                 -> "inputs": {...}
+ *   out_json_inputs(&j, p, "inputs");       -> "inputs": {...} (params_json.h)
  *   if (out_json_end(&j, err) == DS_OK)
  *       rc = out_json_write(&j, dir, "summary.json", err);
  *   out_json_free(&j);
@@ -103,10 +102,6 @@ void out_json_nums(out_json *j, const char *key, const double *v, size_t n);
 /* "key": { ... } -- members added between the two calls go inside. */
 void out_json_object_begin(out_json *j, const char *key);
 void out_json_object_end(out_json *j);
-
-/* "inputs": every field of p (command line and physical constants, and the
- * derived moduli kS, kA, kb), as a nested object. */
-void out_json_inputs(out_json *j, const ds_params *p, const char *key);
 
 /* Close the top-level object; DS_ENUMERIC if any adder failed or an object
  * is still open. */
@@ -182,7 +177,9 @@ int vtu_write(const char *dir, const char *name, int nv, const double *x, int nt
 void out_frame_name(char *buf, size_t cap, const char *prefix, int index);
 
 /* ParaView collection DIR/NAME (e.g. "drop.pvd") listing n files with their
- * times, so the series opens as one animated dataset. */
+ * times, so the series opens as one animated dataset.  A run writes
+ * drop.pvd (and sheet.pvd) with its frames and final shape at its end, also
+ * when it fails (src/protocol.c, write_collection). */
 int out_pvd_write(const char *dir, const char *name, int n, const double *times,
                   const char *const *files, ds_err *err);
 

@@ -16,8 +16,8 @@
 #include "mesh.h"
 #include "droplet.h"
 #include "coupling.h"
-#include "metrics.h"
-#include "sheet.h"
+#include "contact_line.h"
+#include "sheet_solver.h"
 #include "params.h"
 #include "stokes_panel.h"
 #include "system.h"
@@ -56,6 +56,7 @@ typedef struct droplet_sim {
      * backward-Euler step of its friction dynamics (or a static relaxation)
      * under the forces of the wetted base (docs/model.md section 8) */
     sheet_sim *sheet;     /* owned when non-NULL */
+    sheet_solver solver;  /* its quasi-static solver (work space, kept factor) */
     sheet_contact contact;
     double *fsheet;       /* 3 nv_sheet: forces of the droplet on the sheet */
     double *xsheet_old;   /* 3 nv_sheet: sheet positions before the last relaxation */

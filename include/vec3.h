@@ -25,6 +25,16 @@ static inline double vdot(const double *a, const double *b)
 
 static inline double vnorm(const double *a) { return sqrt(vdot(a, a)); }
 
+/* a <- a / |a| unless a = 0; returns |a|. */
+static inline double vnormalize(double *a)
+{
+    double n = vnorm(a);
+    if (n > 0.0)
+        for (int i = 0; i < 3; i++)
+            a[i] /= n;
+    return n;
+}
+
 /* (x1 - x0) x (x2 - x0) of the triangle with vertex indices v[0..2] in the
  * position array x: twice its area along its normal. */
 static inline void tri_cross_at(const int *v, const double *x, double *c)

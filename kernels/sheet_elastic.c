@@ -13,26 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "vec3.h"
+
 /* ---- shared helpers ---------------------------------------------------- */
-
-static inline void sub3(const double *a, const double *b, double *c)
-{
-    c[0] = a[0] - b[0];
-    c[1] = a[1] - b[1];
-    c[2] = a[2] - b[2];
-}
-
-static inline double dot3(const double *a, const double *b)
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static inline void cross3(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 static void sheet_corners_free(sheet_corners *c)
 {
@@ -143,12 +126,12 @@ int skalak_tris_init(skalak_tris *s, int nv, int nt, const int *tri, const doubl
         const double *X0 = x_ref + 3 * tri[3 * t], *X1 = x_ref + 3 * tri[3 * t + 1],
                      *X2 = x_ref + 3 * tri[3 * t + 2];
         double E1[3], E2[3];
-        sub3(X1, X0, E1);
-        sub3(X2, X0, E2);
+        vsub(X1, X0, E1);
+        vsub(X2, X0, E2);
         /* D_ref = [[a, b], [0, c]] in the frame e1 = E1/a, e2 _|_ e1 in-plane */
-        double a = sqrt(dot3(E1, E1));
-        double b = a > 0.0 ? dot3(E1, E2) / a : 0.0;
-        double c2 = dot3(E2, E2) - b * b;
+        double a = sqrt(vdot(E1, E1));
+        double b = a > 0.0 ? vdot(E1, E2) / a : 0.0;
+        double c2 = vdot(E2, E2) - b * b;
         double c = c2 > 0.0 ? sqrt(c2) : 0.0;
         if (!(a > 0.0) || !(c > 1e-12 * a)) {
             skalak_tris_free(s);
@@ -252,13 +235,13 @@ void skalak_stress(const skalak_tris *s, const double *x, double kS, double kA, 
     for (int t = 0; t < nt; t++) {
         const double *x0 = x + 3 * c0[t], *x1 = x + 3 * c1[t], *x2 = x + 3 * c2[t];
         double d1[3], d2[3], F1[3], F2[3];
-        sub3(x1, x0, d1);
-        sub3(x2, x0, d2);
+        vsub(x1, x0, d1);
+        vsub(x2, x0, d2);
         for (int i = 0; i < 3; i++) {
             F1[i] = B11[t] * d1[i];
             F2[i] = B12[t] * d1[i] + B22[t] * d2[i];
         }
-        double C11 = dot3(F1, F1), C12 = dot3(F1, F2), C22 = dot3(F2, F2);
+        double C11 = vdot(F1, F1), C12 = vdot(F1, F2), C22 = vdot(F2, F2);
         double S11, S12, S22;
         (void)skalak_density(C11, C12, C22, kS, kA, &S11, &S12, &S22);
         /* T = (2/Delta) F S F^T, Delta = |F1 x F2| = sqrt(det C) */

@@ -1,5 +1,6 @@
 /* checkpoint.c -- checkpoint and resume of a run (include/checkpoint.h). */
 #include "checkpoint.h"
+#include "params_json.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -303,7 +304,7 @@ static int io_sheet(ckio *c, droplet_sim *s)
     if (!sh)
         return 0;
     size_t n3 = 3 * (size_t)sh->nv;
-    sheet_relax_work *w = &sh->rw;
+    sheet_solver *w = &s->solver;
     io(c, sh->x, n3 * sizeof(double));
     IO(c, sh->strain);
     io(c, sh->fixed, n3);

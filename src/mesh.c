@@ -16,12 +16,6 @@
 
 #include "vec3.h"
 
-/* (x1 - x0) x (x2 - x0) of triangle t: twice its area along its normal. */
-static void tri_cross(const mesh *m, const double *x, int t, double *c)
-{
-    tri_cross_at(m->tri + 3 * t, x, c);
-}
-
 /* ---- error reporting with the offending triangle ---- */
 
 static int topo_fail(ds_err *err, int *bad_tri, int t, const char *fmt, ...)
@@ -79,7 +73,7 @@ static int check_triangles(mesh *m, int *bad_tri, ds_err *err)
             return topo_fail(err, bad_tri, t, "degenerate triangle %d: repeated vertex", t);
         /* zero area relative to its longest edge: collinear corners */
         double c[3], e[3], lmax = 0.0;
-        tri_cross(m, m->x0, t, c);
+        mesh_tri_cross(m, m->x0, t, c);
         for (int k = 0; k < 3; k++) {
             vsub(m->x0 + 3 * v[(k + 1) % 3], m->x0 + 3 * v[k], e);
             lmax = fmax(lmax, vdot(e, e));
@@ -223,7 +217,7 @@ static int orient_outward(mesh *m, int *bad_tri, ds_err *err)
         return topo_fail(err, bad_tri, -1, "sheet mesh is closed; expected one boundary loop");
     double az = 0.0, c[3];
     for (int t = 0; t < m->nt; t++) {
-        tri_cross(m, m->x0, t, c);
+        mesh_tri_cross(m, m->x0, t, c);
         az += c[2];
     }
     return az < 0 ? flip_all(m, bad_tri, err) : DS_OK;

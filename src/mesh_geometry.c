@@ -14,8 +14,7 @@
 
 #include "vec3.h"
 
-/* (x1 - x0) x (x2 - x0) of triangle t: twice its area along its normal. */
-static void tri_cross(const mesh *m, const double *x, int t, double *c)
+void mesh_tri_cross(const mesh *m, const double *x, int t, double *c)
 {
     tri_cross_at(m->tri + 3 * t, x, c);
 }
@@ -24,7 +23,7 @@ void mesh_tri_normals(const mesh *m, const double *x, double *n, double *area)
 {
     for (int t = 0; t < m->nt; t++) {
         double c[3];
-        tri_cross(m, x, t, c);
+        mesh_tri_cross(m, x, t, c);
         double len = vnorm(c), s = len > 0 ? 1.0 / len : 0.0;
         if (n)
             for (int d = 0; d < 3; d++)
@@ -39,7 +38,7 @@ void mesh_vertex_areas(const mesh *m, const double *x, double *A)
     memset(A, 0, (size_t)m->nv * sizeof(double));
     for (int t = 0; t < m->nt; t++) {
         double c[3];
-        tri_cross(m, x, t, c);
+        mesh_tri_cross(m, x, t, c);
         double third = vnorm(c) / 6.0;
         for (int k = 0; k < 3; k++)
             A[m->tri[3 * t + k]] += third;
@@ -51,7 +50,7 @@ void mesh_vertex_normals(const mesh *m, const double *x, double *n)
     memset(n, 0, (size_t)3 * m->nv * sizeof(double));
     for (int t = 0; t < m->nt; t++) {
         double c[3]; /* 2 * area * unit normal: the area weight for free */
-        tri_cross(m, x, t, c);
+        mesh_tri_cross(m, x, t, c);
         for (int k = 0; k < 3; k++)
             for (int d = 0; d < 3; d++)
                 n[3 * m->tri[3 * t + k] + d] += c[d];
@@ -84,7 +83,7 @@ double mesh_area(const mesh *m, const double *x, int tag)
         if (tag >= 0 && m->tri_tag[t] != tag)
             continue;
         double c[3];
-        tri_cross(m, x, t, c);
+        mesh_tri_cross(m, x, t, c);
         a += vnorm(c);
     }
     return 0.5 * a;
@@ -99,7 +98,7 @@ void mesh_area_gradient(const mesh *m, const double *x, int tag, double *g)
             continue;
         const int *v = m->tri + 3 * t;
         double c[3];
-        tri_cross(m, x, t, c);
+        mesh_tri_cross(m, x, t, c);
         double len = vnorm(c);
         if (len == 0.0)
             continue; /* no direction of steepest ascent; the area is at a kink */
@@ -143,6 +142,17 @@ double mesh_min_angle_deg(const mesh *m, const double *x)
         }
     }
     return amin * 180.0 / M_PI;
+}
+
+double mesh_min_edge(const mesh *m, const double *x)
+{
+    double h = INFINITY;
+    for (int e = 0; e < m->ne; e++) {
+        double d[3];
+        vsub(x + 3 * m->edge[2 * e + 1], x + 3 * m->edge[2 * e], d);
+        h = fmin(h, vnorm(d));
+    }
+    return h;
 }
 
 double mesh_mean_edge(const mesh *m, const double *x)

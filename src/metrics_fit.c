@@ -31,24 +31,10 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "vec3.h"
+
 #define FIT_MAX_ITER 100
 #define FIT_FLAT 1e-12   /* |kappa c| below this is a straight section */
-
-static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-static void sub3(const double *a, const double *b, double *c)
-{
-    c[0] = a[0] - b[0];
-    c[1] = a[1] - b[1];
-    c[2] = a[2] - b[2];
-}
-
-static void cross3(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
 
 /* Circle parameters of the geometric fit, in the scaled chord frame. */
 typedef struct karimaki {
@@ -329,7 +315,7 @@ int contact_line_plane(const mesh *m, const double *x, const double *l, metrics 
         c[i] /= sw;
     for (int k = 0; k < m->ncl; k++) {
         double r[3];
-        sub3(x + 3 * m->cl[k], c, r);
+        vsub(x + 3 * m->cl[k], c, r);
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
                 M[3 * i + j] += l[k] * r[i] * r[j];
@@ -345,12 +331,12 @@ int contact_line_plane(const mesh *m, const double *x, const double *l, metrics 
         const double *a = x + 3 * m->tri[3 * t], *b = x + 3 * m->tri[3 * t + 1],
                      *d = x + 3 * m->tri[3 * t + 2];
         double e1[3], e2[3], nt[3], g[3];
-        sub3(b, a, e1);
-        sub3(d, a, e2);
-        cross3(e1, e2, nt);
+        vsub(b, a, e1);
+        vsub(d, a, e2);
+        vcross(e1, e2, nt);
         for (int i = 0; i < 3; i++)
             g[i] = (a[i] + b[i] + d[i]) / 3.0 - c[i];
-        up += sqrt(dot3(nt, nt)) * dot3(g, n);
+        up += sqrt(vdot(nt, nt)) * vdot(g, n);
     }
     double s = up < 0.0 ? -1.0 : 1.0;
     double ex[3] = {1, 0, 0}, ey[3] = {0, 1, 0}, *ref = fabs(n[0]) < 0.9 ? ex : ey;
@@ -358,13 +344,13 @@ int contact_line_plane(const mesh *m, const double *x, const double *l, metrics 
         out->centre[i] = c[i];
         out->normal[i] = s * n[i];
     }
-    double p = dot3(ref, out->normal);
+    double p = vdot(ref, out->normal);
     for (int i = 0; i < 3; i++)
         out->e1[i] = ref[i] - p * out->normal[i];
-    double len = sqrt(dot3(out->e1, out->e1));
+    double len = sqrt(vdot(out->e1, out->e1));
     for (int i = 0; i < 3; i++)
         out->e1[i] /= len;
-    cross3(out->normal, out->e1, out->e2);
+    vcross(out->normal, out->e1, out->e2);
     return DS_OK;
 }
 
@@ -399,9 +385,9 @@ static section_plane section_at(const metrics *g, double phi)
 static void to_section(const section_plane *sp, const double *pt, double *sz)
 {
     double r[3];
-    sub3(pt, sp->centre, r);
-    sz[0] = dot3(r, sp->d);
-    sz[1] = dot3(r, sp->normal);
+    vsub(pt, sp->centre, r);
+    sz[0] = vdot(r, sp->d);
+    sz[1] = vdot(r, sp->normal);
 }
 
 /* Point where the segment a-b crosses the section plane (side a <= 0 < b or
@@ -425,8 +411,8 @@ static void cut_triangles(const mesh *m, const double *x, int tag, const section
         const int *v = m->tri + 3 * t;
         double side[3], r[3], seg[4];
         for (int k = 0; k < 3; k++) {
-            sub3(x + 3 * v[k], sp->centre, r);
-            side[k] = dot3(r, sp->mp);
+            vsub(x + 3 * v[k], sp->centre, r);
+            side[k] = vdot(r, sp->mp);
         }
         int ncut = 0;
         for (int k = 0; k < 3 && ncut < 2; k++) {
@@ -454,9 +440,9 @@ static int contact_points(const mesh *m, const double *x, const section_plane *s
     for (int k = 0; k < m->ncl; k++) {
         const double *xa = x + 3 * m->cl[k], *xb = x + 3 * m->cl[(k + 1) % m->ncl];
         double ra[3], rb[3], sz[2];
-        sub3(xa, sp->centre, ra);
-        sub3(xb, sp->centre, rb);
-        double sa = dot3(ra, sp->mp), sb = dot3(rb, sp->mp);
+        vsub(xa, sp->centre, ra);
+        vsub(xb, sp->centre, rb);
+        double sa = vdot(ra, sp->mp), sb = vdot(rb, sp->mp);
         if ((sa > 0.0) == (sb > 0.0))
             continue;
         crossing(sp, xa, xb, sa, sb, sz);

@@ -1,7 +1,8 @@
 /* sheet.c -- the elastic sheet: set-up, the protocols' boundary conditions
  * and strain schedule (SPEC section 5), free energy and forces (SPEC section
  * 3), stress, displacement and friction (SPEC sections 4 and 6).  The
- * quasi-static solver is in sheet_relax.c.  See include/sheet.h. */
+ * quasi-static solver (include/sheet_solver.h) is in sheet_relax.c and calls
+ * this module, never the other way round.  See include/sheet.h. */
 #include "sheet.h"
 
 #include <math.h>
@@ -23,7 +24,6 @@ void sheet_sim_free(sheet_sim *s)
     free(s->scratch);
     skalak_tris_free(&s->sk);
     bending_hinges_free(&s->bh);
-    sheet_relax_work_free(&s->rw);
     memset(s, 0, sizeof *s);
 }
 
@@ -102,7 +102,7 @@ static int alloc_state(sheet_sim *s)
 }
 
 /* The Skalak triangles also serve the tension model: the Newton matrix uses
- * their reference shape data (sheet_relax.c). */
+ * their reference shape data (sheet_hessian.c). */
 static int init_kernels(sheet_sim *s, ds_err *err)
 {
     int rc = skalak_tris_init(&s->sk, s->nv, s->nt, s->m.tri, s->x_ref);
@@ -143,8 +143,6 @@ int sheet_sim_init_mesh(sheet_sim *s, const ds_params *p, mesh *m, ds_err *err)
     }
     if (rc == DS_OK)
         rc = init_kernels(s, err);
-    if (rc == DS_OK)
-        rc = sheet_relax_work_init(s, err);
     if (rc != DS_OK) {
         sheet_sim_free(s);
         return rc;

@@ -8,12 +8,12 @@
  *    positive semi-definite parts (S as a 2x2, CC as a 3x3 matrix), which
  *    changes nothing for stretched triangles and keeps the matrix positive
  *    semi-definite where the sheet is compressed (where the exact Hessian is
- *    indefinite and Newton would climb); with s->rw.newton_exact set they
+ *    indefinite and Newton would climb); with exact set they
  *    are not (sheet_relax's Levenberg-Marquardt steps shift it instead).
  *  - hinges (bending): F_b = k sum (1 - n1.n2) = (k/2) sum |n1 - n2|^2, a
  *    sum of squares, so the Gauss-Newton matrix k J^T J (J = d(n1-n2)/dx) is
  *    positive semi-definite and exact on a flat sheet. */
-#include "sheet.h"
+#include "sheet_solver.h"
 
 #include <math.h>
 #include <string.h>
@@ -135,7 +135,7 @@ static void tension_law(double T, double C11, double C12, double C22, double *S,
 /* ---- element matrices ---- */
 
 /* 9x9 Newton matrix of triangle t, corners in the order of s->m.tri. */
-static void triangle_hessian(const sheet_sim *s, const double *x, int t, double *He)
+static void triangle_hessian(const sheet_sim *s, const double *x, int t, int exact, double *He)
 {
     const int nt = s->nt;
     const double *sh = s->sk.shape;
@@ -156,7 +156,7 @@ static void triangle_hessian(const sheet_sim *s, const double *x, int t, double 
         tension_law(s->tension, C11, C12, C22, S, CC);
     else
         skalak_law(s->kS, s->kA, C11, C12, C22, S, CC);
-    if (!s->rw.newton_exact) {
+    if (!exact) {
         psd_project(2, S);
         psd_project(3, CC);
     }
@@ -250,12 +250,12 @@ static void hinge_hessian(const sheet_sim *s, const double *x, int h, double kh,
 
 /* ---- assembly: every element matrix goes to a sink ---- */
 
-void sheet_newton_elements(const sheet_sim *s, const double *x, sheet_element_sink sink,
+void sheet_newton_elements(const sheet_sim *s, const double *x, int exact, sheet_element_sink sink,
                            void *ctx)
 {
     double He[144];
     for (int t = 0; t < s->nt; t++) {
-        triangle_hessian(s, x, t, He);
+        triangle_hessian(s, x, t, exact, He);
         sink(ctx, 3, s->m.tri + 3 * t, He);
     }
     if (s->model != SHEET_MODEL_SKALAK || s->kb == 0.0)
@@ -266,30 +266,3 @@ void sheet_newton_elements(const sheet_sim *s, const double *x, sheet_element_si
         sink(ctx, 4, s->bh.hinge + 4 * h, He);
     }
 }
-
-typedef struct matvec_ctx {
-    const double *v;
-    double *Hv;
-} matvec_ctx;
-
-static void matvec_sink(void *ctx, int nvert, const int *verts, const double *He)
-{
-    matvec_ctx *mv = ctx;
-    const int ne = 3 * nvert;
-    for (int a = 0; a < nvert; a++)
-        for (int c = 0; c < 3; c++) {
-            double sum = 0.0;
-            for (int b = 0; b < nvert; b++)
-                for (int d = 0; d < 3; d++)
-                    sum += He[ne * (3 * a + c) + 3 * b + d] * mv->v[3 * verts[b] + d];
-            mv->Hv[3 * verts[a] + c] += sum;
-        }
-}
-
-void sheet_hessian_times(const sheet_sim *s, const double *x, const double *v, double *Hv)
-{
-    memset(Hv, 0, (size_t)3 * s->nv * sizeof *Hv);
-    matvec_ctx mv = {v, Hv};
-    sheet_newton_elements(s, x, matvec_sink, &mv);
-}
-

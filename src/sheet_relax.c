@@ -5,22 +5,24 @@
  * The Newton matrix (element matrices: sheet_hessian.c) is positive
  * semi-definite by construction; prescribed and held components become
  * identity rows.  It is factored by the block sparse Cholesky of
- * sheet_chol.c; if that fails (a singular direction) a Levenberg shift is
+ * sparse_chol.c; if that fails (a singular direction) a Levenberg shift is
  * added.  A step is accepted by an Armijo test on F_sh - f_ext.x, so the
  * energy never rises (beyond rounding, where energy differences are noise
  * and a falling residual decides).  The last factor is kept: the next
  * iteration, or the next call (the droplet's next step), first tries a
  * chord step with it, which costs one solve instead of a factorisation and
  * is kept only if it reduces the residual at least twofold. */
-#include "sheet.h"
+#include "sheet_solver.h"
 
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "vec3.h"
+
 typedef struct chol_ctx {
-    sheet_chol *ch;
+    sparse_chol *ch;
     const unsigned char *frozen;
 } chol_ctx;
 
@@ -38,21 +40,21 @@ static void chol_sink(void *ctx, int nvert, const int *verts, const double *He)
                     blk[3 * c + d] = cc->frozen[3 * verts[a] + c] || cc->frozen[3 * verts[b] + d]
                                          ? 0.0
                                          : He[ne * (3 * a + c) + 3 * b + d];
-            sheet_chol_add(cc->ch, verts[a], verts[b], blk);
+            sparse_chol_add(cc->ch, verts[a], verts[b], blk);
         }
 }
 
 /* Newton matrix at x with the Levenberg shift mu on the diagonal; frozen
  * components get identity rows.  Returns the largest diagonal entry. */
-static double assemble_newton_matrix(sheet_sim *s, const double *x, double mu)
+static double assemble_newton_matrix(sheet_solver *w, const double *x, double mu)
 {
-    sheet_relax_work *w = &s->rw;
-    sheet_chol_zero(&w->chol);
+    sheet_sim *s = w->s;
+    sparse_chol_zero(&w->chol);
     chol_ctx ctx = {&w->chol, w->frozen};
-    sheet_newton_elements(s, x, chol_sink, &ctx);
+    sheet_newton_elements(s, x, w->newton_exact, chol_sink, &ctx);
     double dmax = 0.0;
     for (int v = 0; v < s->nv; v++) {
-        double *D = sheet_chol_diag(&w->chol, v);
+        double *D = sparse_chol_diag(&w->chol, v);
         for (int c = 0; c < 3; c++) {
             double c_prox = w->prox_c ? w->prox_c[v] : 0.0;
             D[4 * c] = w->frozen[3 * v + c] ? 1.0 : D[4 * c] + mu + c_prox;
@@ -106,11 +108,11 @@ static int matrix_graph(const sheet_sim *s, int **start_out, int **adj_out)
     return 0;
 }
 
-void sheet_relax_work_free(sheet_relax_work *w)
+void sheet_solver_free(sheet_solver *w)
 {
     if (!w)
         return;
-    sheet_chol_free(&w->chol);
+    sparse_chol_free(&w->chol);
     free(w->adj_start);
     free(w->adj);
     free(w->step);
@@ -123,11 +125,11 @@ void sheet_relax_work_free(sheet_relax_work *w)
     memset(w, 0, sizeof *w);
 }
 
-int sheet_relax_work_init(sheet_sim *s, ds_err *err)
+int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err)
 {
-    sheet_relax_work *w = &s->rw;
     const size_t n3 = (size_t)3 * s->nv;
     memset(w, 0, sizeof *w);
+    w->s = s;
     w->step = malloc(n3 * sizeof *w->step);
     w->x_try = malloc(n3 * sizeof *w->x_try);
     w->f_try = malloc(n3 * sizeof *w->f_try);
@@ -138,8 +140,8 @@ int sheet_relax_work_init(sheet_sim *s, ds_err *err)
     if (!w->step || !w->x_try || !w->f_try || !w->f || !w->frozen || !w->frozen_factored ||
         !w->n_ref ||
         matrix_graph(s, &w->adj_start, &w->adj) ||
-        sheet_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
-        sheet_relax_work_free(w);
+        sparse_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
+        sheet_solver_free(w);
         return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
     }
     mesh_tri_normals(&s->m, s->x_ref, w->n_ref, NULL);
@@ -155,20 +157,21 @@ sheet_relax_opts sheet_relax_opts_default(void)
 }
 
 /* F_sh(x) - f_ext . x over the free components; f gets all sheet forces. */
-static double total_energy(sheet_sim *s, const double *x, const double *f_ext, double *f,
+static double total_energy(sheet_solver *w, const double *x, const double *f_ext, double *f,
                            double *E_sheet)
 {
+    sheet_sim *s = w->s;
     double E;
     sheet_energy_forces_all(s, x, f, &E);
     *E_sheet = E;
     if (f_ext)
         for (int i = 0; i < 3 * s->nv; i++)
-            if (!s->rw.frozen[i])
+            if (!w->frozen[i])
                 E -= f_ext[i] * x[i];
-    const double *pc = s->rw.prox_c, *px = s->rw.prox_x;
+    const double *pc = w->prox_c, *px = w->prox_x;
     if (pc)
         for (int i = 0; i < 3 * s->nv; i++)
-            if (!s->rw.frozen[i]) {
+            if (!w->frozen[i]) {
                 double d = x[i] - px[i];
                 E += 0.5 * pc[i / 3] * d * d;
                 f[i] -= pc[i / 3] * d;
@@ -177,36 +180,35 @@ static double total_energy(sheet_sim *s, const double *x, const double *f_ext, d
 }
 
 /* Largest net force on a free component. */
-static double residual(const sheet_sim *s, const double *f, const double *f_ext)
+static double residual(const sheet_solver *w, const double *f, const double *f_ext)
 {
+    const sheet_sim *s = w->s;
     double r = 0.0;
     for (int i = 0; i < 3 * s->nv; i++)
-        if (!s->rw.frozen[i])
+        if (!w->frozen[i])
             r = fmax(r, fabs(f[i] + (f_ext ? f_ext[i] : 0.0)));
     return r;
 }
 
-static double force_scale(const sheet_sim *s, const double *f, const double *f_ext)
+static double force_scale(const sheet_solver *w, const double *f, const double *f_ext)
 {
+    const sheet_sim *s = w->s;
     double sc = 0.0;
     for (int i = 0; i < 3 * s->nv; i++)
-        sc = fmax(sc, fmax(fabs(f[i]), f_ext && !s->rw.frozen[i] ? fabs(f_ext[i]) : 0.0));
+        sc = fmax(sc, fmax(fabs(f[i]), f_ext && !w->frozen[i] ? fabs(f_ext[i]) : 0.0));
     return sc;
 }
 
 /* Does any triangle turn over (by more than 90 degrees against its
  * reference normal)?  The Skalak energy cannot see a mirrored triangle. */
-static int folded(const sheet_sim *s, const double *x)
+static int folded(const sheet_solver *w, const double *x)
 {
+    const sheet_sim *s = w->s;
     for (int t = 0; t < s->nt; t++) {
         const int *v = s->m.tri + 3 * t;
-        const double *a = x + 3 * v[0], *b = x + 3 * v[1], *c = x + 3 * v[2];
-        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-        double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                       e1[0] * e2[1] - e1[1] * e2[0]};
-        const double *nr = s->rw.n_ref + 3 * t;
-        if (!(N[0] * nr[0] + N[1] * nr[1] + N[2] * nr[2] > 0.0))
+        double N[3];
+        tri_cross_at(v, x, N);
+        if (!(vdot(N, w->n_ref + 3 * t) > 0.0))
             return 1;
     }
     return 0;
@@ -214,15 +216,15 @@ static int folded(const sheet_sim *s, const double *x)
 
 /* Factor the Newton matrix at s->x, with Levenberg shifts if needed.
  * Returns 0 or -1. */
-static int factorize(sheet_sim *s, sheet_relax_stats *st)
+static int factorize(sheet_solver *w, sheet_relax_stats *st)
 {
-    sheet_relax_work *w = &s->rw;
+    sheet_sim *s = w->s;
     double mu = 0.0;
     w->factor_valid = 0;
     for (int attempt = 0; attempt < 8; attempt++) {
-        double dmax = assemble_newton_matrix(s, s->x, mu);
+        double dmax = assemble_newton_matrix(w, s->x, mu);
         st->factorizations++;
-        if (sheet_chol_factor(&w->chol) == 0) {
+        if (sparse_chol_factor(&w->chol) == 0) {
             w->factor_valid = 1;
             memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
             return 0;
@@ -234,21 +236,21 @@ static int factorize(sheet_sim *s, sheet_relax_stats *st)
 }
 
 /* step = H^-1 (f + f_ext) on the free components, with the current factor. */
-static void solve_step(sheet_sim *s, const double *f_ext)
+static void solve_step(sheet_solver *w, const double *f_ext)
 {
-    sheet_relax_work *w = &s->rw;
+    sheet_sim *s = w->s;
     for (int i = 0; i < 3 * s->nv; i++)
         w->step[i] = w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0);
-    sheet_chol_solve(&w->chol, w->step);
+    sparse_chol_solve(&w->chol, w->step);
 }
 
 /* Backtracking line search along w->step from s->x (energy E, residual r),
  * at most max_trials step lengths 1, 1/2, ...  On success s->x, w->f, *E
  * and *r are the accepted point's; returns 0 or -1. */
-static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_sheet, double *r,
+static int line_search(sheet_solver *w, const double *f_ext, double *E, double *E_sheet, double *r,
                        int max_trials, sheet_relax_stats *st)
 {
-    sheet_relax_work *w = &s->rw;
+    sheet_sim *s = w->s;
     const int n3 = 3 * s->nv;
     double slope = 0.0;
     for (int i = 0; i < n3; i++)
@@ -259,14 +261,14 @@ static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_s
             w->x_try[i] = s->x[i] + alpha * w->step[i];
         if (bt > 0)
             st->backtracks++;
-        if (folded(s, w->x_try))
+        if (folded(w, w->x_try))
             continue;
-        double Es, Et = total_energy(s, w->x_try, f_ext, w->f_try, &Es);
+        double Es, Et = total_energy(w, w->x_try, f_ext, w->f_try, &Es);
         if (!isfinite(Et))
             continue;
         /* energies below this difference are rounding noise */
         double noise = 1e-13 * (fabs(*E) + fabs(*E_sheet)) + 1e-300;
-        double r_try = residual(s, w->f_try, f_ext);
+        double r_try = residual(w, w->f_try, f_ext);
         int armijo = Et <= *E - 1e-4 * alpha * slope;
         int flat = fabs(Et - *E) <= noise && r_try < *r;
         if (armijo || flat) {
@@ -292,23 +294,23 @@ static int line_search(sheet_sim *s, const double *f_ext, double *E, double *E_s
  * (its Newton iteration converges linearly there); the shifted exact one
  * is a trust-region model that converges quadratically near the minimum.
  * Returns 0 (a step taken) or -1 (mu outgrew the matrix: mu is reset). */
-static int levenberg_step(sheet_sim *s, const double *f_ext, double *E, double *Es, double *r,
+static int levenberg_step(sheet_solver *w, const double *f_ext, double *E, double *Es, double *r,
                           sheet_relax_stats *st)
 {
-    sheet_relax_work *w = &s->rw;
+    sheet_sim *s = w->s;
     for (;;) {
         w->newton_exact = 1;
-        double dmax = assemble_newton_matrix(s, s->x, w->lm_mu);
+        double dmax = assemble_newton_matrix(w, s->x, w->lm_mu);
         w->newton_exact = 0;
         double mu_floor = 1e-8 * dmax;
         st->factorizations++;
         w->factor_valid = 0;
-        if (sheet_chol_factor(&w->chol) == 0) {
+        if (sparse_chol_factor(&w->chol) == 0) {
             w->factor_valid = 1;
             memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
-            solve_step(s, f_ext);
+            solve_step(w, f_ext);
             int bt = st->backtracks;
-            if (line_search(s, f_ext, E, Es, r, 4, st) == 0) {
+            if (line_search(w, f_ext, E, Es, r, 4, st) == 0) {
                 if (st->backtracks == bt) /* a full step: trust the model more */
                     w->lm_mu = w->lm_mu < 10.0 * mu_floor ? 0.0 : 0.1 * w->lm_mu;
                 return 0;
@@ -326,13 +328,12 @@ static int levenberg_step(sheet_sim *s, const double *f_ext, double *E, double *
 
 /* A chord step with the kept factor: one trial at full length.  The factor
  * stays in use only while it at least halves the residual. */
-static void chord_step(sheet_sim *s, const double *f_ext, double *E, double *Es,
+static void chord_step(sheet_solver *w, const double *f_ext, double *E, double *Es,
                        sheet_relax_stats *st)
 {
-    sheet_relax_work *w = &s->rw;
-    double r = residual(s, w->f, f_ext), r_new = r;
-    solve_step(s, f_ext);
-    if (line_search(s, f_ext, E, Es, &r_new, 1, st) == 0) {
+    double r = residual(w, w->f, f_ext), r_new = r;
+    solve_step(w, f_ext);
+    if (line_search(w, f_ext, E, Es, &r_new, 1, st) == 0) {
         st->iterations++;
         st->chord_steps++;
     }
@@ -340,26 +341,26 @@ static void chord_step(sheet_sim *s, const double *f_ext, double *E, double *Es,
         w->factor_valid = 0;
 }
 
-int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
+int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
                 const sheet_relax_opts *opts, sheet_relax_stats *stats, ds_err *err)
 {
+    sheet_sim *s = w->s;
     double t0 = omp_get_wtime();
     sheet_relax_opts o = opts ? *opts : sheet_relax_opts_default();
     sheet_relax_stats st = {0};
     st.max_energy_rise = -INFINITY;
-    sheet_relax_work *w = &s->rw;
     const size_t n3 = (size_t)3 * s->nv;
     for (size_t i = 0; i < n3; i++)
         w->frozen[i] = s->fixed[i] || (hold && hold[i]);
     w->prox_c = o.prox_x ? o.prox_c : NULL;
     w->prox_x = o.prox_x;
-    double Es, E = total_energy(s, s->x, f_ext, w->f, &Es);
+    double Es, E = total_energy(w, s->x, f_ext, w->f, &Es);
     st.energy_start = E;
     int rc = DS_OK, levenberg = o.levenberg;
     for (;;) {
-        double r = residual(s, w->f, f_ext);
+        double r = residual(w, w->f, f_ext);
         st.residual = r;
-        st.f_scale = force_scale(s, w->f, f_ext);
+        st.f_scale = force_scale(w, w->f, f_ext);
         if (!isfinite(r)) {
             rc = ds_fail(err, DS_ENUMERIC, "sheet_relax: non-finite forces");
             break;
@@ -376,22 +377,22 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
             break;
         }
         if (o.reuse_factor && w->factor_valid && !memcmp(w->frozen, w->frozen_factored, n3)) {
-            chord_step(s, f_ext, &E, &Es, &st);
+            chord_step(w, f_ext, &E, &Es, &st);
             continue;
         }
         if (levenberg) {
-            if (levenberg_step(s, f_ext, &E, &Es, &r, &st) == 0) {
+            if (levenberg_step(w, f_ext, &E, &Es, &r, &st) == 0) {
                 st.iterations++;
                 continue;
             }
             levenberg = 0; /* the projected matrix for the rest of this call */
         }
-        if (factorize(s, &st) != 0) {
+        if (factorize(w, &st) != 0) {
             rc = ds_fail(err, DS_ENUMERIC, "sheet_relax: Newton matrix not factorisable");
             break;
         }
-        solve_step(s, f_ext);
-        if (line_search(s, f_ext, &E, &Es, &r, 60, &st) != 0) {
+        solve_step(w, f_ext);
+        if (line_search(w, f_ext, &E, &Es, &r, 60, &st) != 0) {
             rc = ds_fail(err, DS_ENUMERIC,
                          "sheet_relax: line search found no lower energy (|f| = %.3g)", r);
             break;
@@ -406,18 +407,4 @@ int sheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
     if (stats)
         *stats = st;
     return rc;
-}
-
-int sheet_newton_solve(sheet_sim *s, const unsigned char *hold, double *v, ds_err *err)
-{
-    sheet_relax_work *w = &s->rw;
-    sheet_relax_stats st = {0};
-    for (int i = 0; i < 3 * s->nv; i++)
-        w->frozen[i] = s->fixed[i] || (hold && hold[i]);
-    if (factorize(s, &st) != 0)
-        return ds_fail(err, DS_ENUMERIC, "sheet_newton_solve: Newton matrix not factorisable");
-    for (int i = 0; i < 3 * s->nv; i++)
-        v[i] = w->frozen[i] ? 0.0 : v[i];
-    sheet_chol_solve(&w->chol, v);
-    return DS_OK;
 }

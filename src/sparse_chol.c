@@ -1,5 +1,6 @@
-/* sheet_chol.c -- sparse Cholesky factorisation in 3x3 blocks (one block
- * per pair of sheet vertices) for the Newton matrix of sheet_relax.c.
+/* sparse_chol.c -- sparse Cholesky factorisation in 3x3 blocks (one block
+ * per pair of vertices of a planar mesh; include/sparse_chol.h), used for
+ * the Newton matrix of the sheet's solver (sheet_relax.c).
  *
  * Why not a band: on the fine sheet the reverse Cuthill-McKee band of the
  * Skalak + bending Hessian is ~400 unknowns wide and LAPACK's dpbtrf takes
@@ -14,7 +15,7 @@
  * column j is its matrix pattern below the diagonal joined with its
  * children's patterns).  Numeric: left-looking, with the classic per-row
  * linked lists of the columns that still have to update it. */
-#include "sheet.h"
+#include "sparse_chol.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -141,7 +142,7 @@ static int nd_split(nd_ctx *c, int *v, int n)
     return 0;
 }
 
-static int nested_dissection(sheet_chol *ch, const int *adj_start, const int *adj,
+static int nested_dissection(sparse_chol *ch, const int *adj_start, const int *adj,
                              const double *x)
 {
     const int nv = ch->nb;
@@ -168,7 +169,7 @@ static int cmp_int(const void *a, const void *b)
 }
 
 /* Column patterns of L (new numbering) from the elimination tree. */
-static int symbolic(sheet_chol *ch, const int *adj_start, const int *adj)
+static int symbolic(sparse_chol *ch, const int *adj_start, const int *adj)
 {
     const int n = ch->nb;
     int *perm = malloc((size_t)n * sizeof *perm), *flag = malloc((size_t)n * sizeof *flag),
@@ -225,7 +226,7 @@ out:
 
 /* ---- public face ---- */
 
-void sheet_chol_free(sheet_chol *ch)
+void sparse_chol_free(sparse_chol *ch)
 {
     if (!ch)
         return;
@@ -242,7 +243,7 @@ void sheet_chol_free(sheet_chol *ch)
     memset(ch, 0, sizeof *ch);
 }
 
-int sheet_chol_init(sheet_chol *ch, int nv, const int *adj_start, const int *adj,
+int sparse_chol_init(sparse_chol *ch, int nv, const int *adj_start, const int *adj,
                     const double *x)
 {
     memset(ch, 0, sizeof *ch);
@@ -259,13 +260,13 @@ int sheet_chol_init(sheet_chol *ch, int nv, const int *adj_start, const int *adj
         !ch->map || !ch->y || nested_dissection(ch, adj_start, adj, x) ||
         symbolic(ch, adj_start, adj) ||
         !(ch->L = malloc((size_t)9 * (ch->nnz > 0 ? ch->nnz : 1) * sizeof *ch->L))) {
-        sheet_chol_free(ch);
+        sparse_chol_free(ch);
         return -1;
     }
     return 0;
 }
 
-void sheet_chol_zero(sheet_chol *ch)
+void sparse_chol_zero(sparse_chol *ch)
 {
     memset(ch->L, 0, (size_t)9 * ch->nnz * sizeof *ch->L);
     memset(ch->D, 0, (size_t)9 * ch->nb * sizeof *ch->D);
@@ -274,7 +275,7 @@ void sheet_chol_zero(sheet_chol *ch)
 /* Block (row vertex a, column vertex b) of the symmetric matrix; only the
  * lower triangle in elimination order is stored, so the caller passes every
  * ordered pair and the upper ones are dropped here. */
-void sheet_chol_add(sheet_chol *ch, int a, int b, const double *blk)
+void sparse_chol_add(sparse_chol *ch, int a, int b, const double *blk)
 {
     int r = ch->order[a], c = ch->order[b];
     double *dst;
@@ -297,9 +298,9 @@ void sheet_chol_add(sheet_chol *ch, int a, int b, const double *blk)
         dst[k] += blk[k];
 }
 
-double *sheet_chol_diag(sheet_chol *ch, int v) { return ch->D + 9 * ch->order[v]; }
+double *sparse_chol_diag(sparse_chol *ch, int v) { return ch->D + 9 * ch->order[v]; }
 
-int sheet_chol_factor(sheet_chol *ch)
+int sparse_chol_factor(sparse_chol *ch)
 {
     const int n = ch->nb;
     for (int j = 0; j < n; j++)
@@ -335,7 +336,7 @@ int sheet_chol_factor(sheet_chol *ch)
     return 0;
 }
 
-void sheet_chol_solve(sheet_chol *ch, double *b)
+void sparse_chol_solve(sparse_chol *ch, double *b)
 {
     const int n = ch->nb;
     double *y = ch->y;

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "output.h"
+#include "params_json.h"
 #include "progress.h"
 #include "testutil.h"
 

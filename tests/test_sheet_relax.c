@@ -1,9 +1,9 @@
 /* test_sheet_relax.c -- the sheet's quasi-static solver (sheet_relax and
- * its Newton matrix, include/sheet.h): the matrix against force
+ * its Newton matrix, include/sheet_solver.h): the matrix against force
  * differences, the solve against the matrix, a point load under refinement
  * and tolerance, monotone descent, and the warm-started timing of a droplet
  * run. */
-#include "sheet.h"
+#include "sheet_solver.h"
 #include "testsheet.h"
 #include "testutil.h"
 
@@ -20,7 +20,7 @@ static double hessian_fd_error(sheet_sim *s, const double *x, const double *v)
     double *Hv = malloc(sizeof(double) * n3), *fp = malloc(sizeof(double) * n3),
            *fm = malloc(sizeof(double) * n3), *xp = malloc(sizeof(double) * n3);
     const double h = 1e-6;
-    sheet_hessian_times(s, x, v, Hv);
+    testsheet_hessian_times(s, x, v, Hv);
     for (int i = 0; i < n3; i++)
         xp[i] = x[i] + h * v[i];
     sheet_energy_forces_all(s, xp, fp, NULL);
@@ -51,7 +51,7 @@ static void newton_matrix_matches_force_differences(void)
         v[i] = (double)rand() / RAND_MAX - 0.5;
     }
     double e_sk = hessian_fd_error(&s, x, v);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
     if (!testsheet_open(&s, PROTO_TENSION, LATERAL_CLAMPED, 0))
         return;
     for (int i = 0; i < n3; i++) /* heights only, on the flat sheet */
@@ -59,11 +59,14 @@ static void newton_matrix_matches_force_differences(void)
     double e_t = hessian_fd_error(&s, s.x_ref, v);
     check(e_sk < 1e-6 && e_t < 1e-6, "newton_matrix_matches_force_differences",
           "max |Hv - df| / max |df|: Skalak+bending %.2e, tension (heights) %.2e", e_sk, e_t);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
     free(x), free(v);
 }
 
-/* sheet_newton_solve inverts the Newton matrix on the free components. */
+/* The Newton matrix at the relaxed state, assembled densely from the
+ * element matrices and solved by dposv (testsheet_newton_solve), inverts
+ * the element-wise product testsheet_hessian_times on the free components:
+ * positive definite there, and the two assemblies agree. */
 static void newton_solve_inverts_newton_matrix(void)
 {
     sheet_sim s;
@@ -78,11 +81,10 @@ static void newton_solve_inverts_newton_matrix(void)
         srand(3);
         for (int i = 0; i < n3; i++)
             v[i] = b[i] = s.fixed[i] ? 0.0 : (double)rand() / RAND_MAX - 0.5;
-        ds_err err = {0};
-        if (sheet_newton_solve(&s, NULL, v, &err) != DS_OK) {
-            check(0, "newton_solve_inverts_newton_matrix", "%s", err.msg);
+        if (!testsheet_newton_solve(&s, v)) {
+            check(0, "newton_solve_inverts_newton_matrix", "Newton matrix not positive definite");
         } else {
-            sheet_hessian_times(&s, s.x, v, Hv);
+            testsheet_hessian_times(&s, s.x, v, Hv);
             double dev = 0.0, bmax = 0.0, vfix = 0.0;
             for (int i = 0; i < n3; i++) {
                 if (s.fixed[i]) {
@@ -98,7 +100,7 @@ static void newton_solve_inverts_newton_matrix(void)
         }
     }
     free(b), free(v), free(Hv);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 /* ---- (d) point load on the clamped sheet ---- */
@@ -157,7 +159,7 @@ static void point_load_deflection_converges(void)
             finest = s.m;
             memset(&s.m, 0, sizeof s.m);
         }
-        sheet_sim_free(&s);
+        testsheet_close(&s);
     }
     check(fabs(wl[0] - w[0]) < 1e-5 * fabs(w[0]) && fabs(wl[1] - w[1]) < 1e-5 * fabs(w[1]),
           "point_load_independent_of_tolerance",
@@ -190,7 +192,7 @@ static void relax_energy_decreases_monotonically(void)
     int calls = 0, converged = 0;
     for (; calls < 200 && !converged; calls++) {
         sheet_relax_stats st;
-        converged = sheet_relax(&s, NULL, f, &o, &st, NULL) == DS_OK;
+        converged = sheet_relax(testsheet_solver(&s), NULL, f, &o, &st, NULL) == DS_OK;
         double E;
         sheet_energy_forces(&s, s.x, g, &E);
         for (int i = 0; i < 3 * s.nv; i++)
@@ -205,7 +207,7 @@ static void relax_energy_decreases_monotonically(void)
           calls, worst_rise);
     free(f);
     free(g);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 /* The droplet's use: relaxed sheet, then a small change each step. */
@@ -247,7 +249,7 @@ static void warm_started_relax_is_fast(int fine)
           "%s (nv %d, L blocks %d): cold stretch %d steps %.3f s; load on %d steps %.3f s "
           "(dz_c %.4f); %d warm steps: <= %d iterations, %d factorisations in all, %.4f s each, "
           "rel |f| <= %.1e",
-          testsheet_name(fine), s.nv, s.rw.chol.nnz, st0.iterations, st0.wall_s, sl.iterations,
+          testsheet_name(fine), s.nv, testsheet_solver(&s)->chol.nnz, st0.iterations, st0.wall_s, sl.iterations,
           sl.wall_s, s.x[3 * testsheet_nearest_vertex(&s, 0, 0) + 2], nstep, it_max, n_fact, t_sum / nstep,
           worst);
     /* hold the loaded disc where it is and relax the rest against it */
@@ -273,7 +275,7 @@ static void warm_started_relax_is_fast(int fine)
 done:
     free(f);
     free(hold);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 /* ---- (g) Levenberg-Marquardt steps on a slack sheet ---- */
@@ -320,13 +322,13 @@ static void levenberg_matches_projected_newton(void)
     o.rtol = 1e-7;
     o.max_iter = 4000;
     o.levenberg = 1;
-    s.rw.factor_valid = 0;
+    testsheet_solver(&s)->factor_valid = 0;
     if (!testsheet_relax(&s, NULL, f, &o, &st1, "levenberg_step"))
         goto done;
     memcpy(x1, s.x, sizeof(double) * n3);
     memcpy(s.x, x0, sizeof(double) * n3);
     o.levenberg = 0;
-    s.rw.factor_valid = 0;
+    testsheet_solver(&s)->factor_valid = 0;
     if (!testsheet_relax(&s, NULL, f, &o, &stp, "projected_newton_step"))
         goto done;
     double dx = 0.0, zmin = 0.0;
@@ -347,7 +349,7 @@ done:
     free(x0);
     free(x1);
     free(c);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 int main(void)

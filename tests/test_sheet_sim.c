@@ -110,7 +110,7 @@ static void boundary_conditions_per_protocol(void)
         check(dev < 1e-14, "boundary_conditions_follow_protocol",
               "%-20s prescribed x/y/z components %d/%d/%d of %d boundary vertices, deviation %.1e",
               cases[c].name, n[0], n[1], n[2], s.m.nbnd, dev);
-        sheet_sim_free(&s);
+        testsheet_close(&s);
     }
 }
 
@@ -124,7 +124,7 @@ static void friction_sums_to_sheet_area(void)
         sum += s.friction[v];
     check(rel_err(sum, 1e-3 * 16.0) < 1e-12, "friction_is_xi_times_dual_area",
           "sum xi_sh A_k = %.15g, xi_sh x 16 = %.15g", sum, 16e-3);
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 /* ---- (a) isotropic stretch ---- */
@@ -154,7 +154,7 @@ static void isotropic_stretch_gives_equibiaxial_tension(int fine)
           st.residual, st.f_scale, st.wall_s);
     free(T);
 done:
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 /* ---- (b) uniaxial stretch, free lateral edges ---- */
@@ -195,7 +195,7 @@ static void uniaxial_free_edges_contract_laterally(int fine)
         sheet_set_strain(&s, e);
         sheet_relax_stats st;
         if (!testsheet_relax(&s, NULL, NULL, NULL, &st, "uniaxial_free_relax")) {
-            sheet_sim_free(&s);
+            testsheet_close(&s);
             return;
         }
         const double C = s.kA / s.kS;
@@ -218,7 +218,7 @@ static void uniaxial_free_edges_contract_laterally(int fine)
                   "%d steps, %.3f s",
                   testsheet_name(fine), l1, l2, law, dev, devm, st.iterations, st.wall_s);
         }
-        sheet_sim_free(&s);
+        testsheet_close(&s);
     }
 }
 
@@ -243,7 +243,7 @@ static void uniaxial_held_lateral_edges_uniform_stress(int lateral)
               params_lateral_name(lateral), T[0], T[4], T[4] / T[0], dev, st.iterations);
         free(T);
     }
-    sheet_sim_free(&s);
+    testsheet_close(&s);
 }
 
 /* ---- (e) tension membrane under uniform pressure ---- */
@@ -297,7 +297,7 @@ static void tension_membrane_matches_series(void)
               testsheet_name(fine), pr, s.tension, zc[fine], exact, rel_err(zc[fine], exact),
               st.iterations, st.wall_s);
         free(f);
-        sheet_sim_free(&s);
+        testsheet_close(&s);
     }
 }
 

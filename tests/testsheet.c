@@ -2,6 +2,7 @@
 #include "testsheet.h"
 #include "testutil.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,11 +35,49 @@ int testsheet_open(sheet_sim *s, int protocol, int lateral, int fine)
     return 1;
 }
 
+/* the solvers of the open sheets (a test has a few at a time) */
+enum { MAX_SOLVERS = 8 };
+static struct {
+    sheet_sim *s;
+    sheet_solver w;
+} solvers[MAX_SOLVERS];
+
+sheet_solver *testsheet_solver(sheet_sim *s)
+{
+    int free_slot = -1;
+    for (int k = 0; k < MAX_SOLVERS; k++) {
+        if (solvers[k].s == s)
+            return &solvers[k].w;
+        if (!solvers[k].s && free_slot < 0)
+            free_slot = k;
+    }
+    ds_err err = {0};
+    if (free_slot < 0 || sheet_solver_init(&solvers[free_slot].w, s, &err) != DS_OK) {
+        check(0, "testsheet_solver", "no solver: %s", free_slot < 0 ? "too many" : err.msg);
+        return NULL;
+    }
+    solvers[free_slot].s = s;
+    return &solvers[free_slot].w;
+}
+
+void testsheet_close(sheet_sim *s)
+{
+    for (int k = 0; k < MAX_SOLVERS; k++)
+        if (solvers[k].s == s) {
+            sheet_solver_free(&solvers[k].w);
+            solvers[k].s = NULL;
+        }
+    sheet_sim_free(s);
+}
+
 int testsheet_relax(sheet_sim *s, const unsigned char *hold, const double *f_ext,
                     const sheet_relax_opts *o, sheet_relax_stats *st, const char *what)
 {
     ds_err err = {0};
-    int rc = sheet_relax(s, hold, f_ext, o, st, &err);
+    sheet_solver *w = testsheet_solver(s);
+    if (!w)
+        return 0;
+    int rc = sheet_relax(w, hold, f_ext, o, st, &err);
     if (rc != DS_OK)
         check(0, what, "sheet_relax: %s", err.msg);
     return rc == DS_OK;
@@ -81,4 +120,66 @@ int testsheet_refine(const mesh *m, mesh *r)
     free(x);
     free(tri);
     return rc == DS_OK;
+}
+
+typedef struct matvec_ctx {
+    const double *v;
+    double *Hv;
+} matvec_ctx;
+
+static void matvec_sink(void *ctx, int nvert, const int *verts, const double *He)
+{
+    matvec_ctx *mv = ctx;
+    const int ne = 3 * nvert;
+    for (int a = 0; a < nvert; a++)
+        for (int c = 0; c < 3; c++) {
+            double sum = 0.0;
+            for (int b = 0; b < nvert; b++)
+                for (int d = 0; d < 3; d++)
+                    sum += He[ne * (3 * a + c) + 3 * b + d] * mv->v[3 * verts[b] + d];
+            mv->Hv[3 * verts[a] + c] += sum;
+        }
+}
+
+void testsheet_hessian_times(const sheet_sim *s, const double *x, const double *v, double *Hv)
+{
+    memset(Hv, 0, (size_t)3 * s->nv * sizeof *Hv);
+    matvec_ctx mv = {v, Hv};
+    sheet_newton_elements(s, x, 0, matvec_sink, &mv);
+}
+
+typedef struct dense_ctx {
+    const unsigned char *fixed;
+    int n;
+    double *H; /* n x n, column-major = row-major (symmetric) */
+} dense_ctx;
+
+static void dense_sink(void *ctx, int nvert, const int *verts, const double *He)
+{
+    dense_ctx *d = ctx;
+    const int ne = 3 * nvert;
+    for (int a = 0; a < ne; a++)
+        for (int b = 0; b < ne; b++) {
+            int i = 3 * verts[a / 3] + a % 3, j = 3 * verts[b / 3] + b % 3;
+            if (!d->fixed[i] && !d->fixed[j])
+                d->H[(size_t)i * d->n + j] += He[ne * a + b];
+        }
+}
+
+int testsheet_newton_solve(const sheet_sim *s, double *v)
+{
+    const int n = 3 * s->nv;
+    double *H = calloc((size_t)n * n, sizeof *H);
+    if (!H)
+        return 0;
+    dense_ctx d = {s->fixed, n, H};
+    sheet_newton_elements(s, s->x, 0, dense_sink, &d);
+    for (int i = 0; i < n; i++)
+        if (s->fixed[i]) {
+            H[(size_t)i * n + i] = 1.0;
+            v[i] = 0.0;
+        }
+    int info = LAPACKE_dposv(LAPACK_ROW_MAJOR, 'L', n, 1, H, n, v, 1);
+    free(H);
+    return info == 0;
 }

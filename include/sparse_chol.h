@@ -1,0 +1,42 @@
+/* sparse_chol.h -- a generic sparse Cholesky factorisation of a symmetric
+ * positive definite matrix in 3x3 blocks, one block row per vertex of a
+ * planar mesh (the vertex graph gives the pattern, the planar positions
+ * the nested-dissection order).  No knowledge of what the matrix means:
+ * the sheet's Newton solver (sheet_solver.h) is its user.  Tested against
+ * LAPACK's dense dpotrf (tests/test_sparse_chol.c). */
+#ifndef DS_SPARSE_CHOL_H
+#define DS_SPARSE_CHOL_H
+
+/* Sparse Cholesky factor in 3x3 blocks, one block per pair of vertices
+ * (src/sparse_chol.c): nested-dissection order, left-looking factorisation. */
+typedef struct sparse_chol {
+    int nb;            /* block rows (vertices) */
+    int nnz;           /* off-diagonal blocks of L */
+    int *order;        /* nb: elimination position of each vertex */
+    int *colptr;       /* nb+1: off-diagonal blocks of column j of L ... */
+    int *rowidx;       /* ... and their rows, ascending */
+    double *L;         /* 9 nnz: blocks L(row, col), row-major */
+    double *D;         /* 9 nb: diagonal blocks (matrix, then factor) */
+    int *link, *next, *ptr, *map; /* factorisation work */
+    double *y;         /* 3 nb: solve work */
+} sparse_chol;
+
+/* Order and analyse the symmetric block pattern given by the vertex graph
+ * (CSR adj_start/adj, must include every pair an element couples) using
+ * the planar positions x (3 nv) for the bisection.  Returns 0 or -1 (out of
+ * memory). */
+int sparse_chol_init(sparse_chol *ch, int nv, const int *adj_start, const int *adj,
+                    const double *x);
+void sparse_chol_free(sparse_chol *ch);
+void sparse_chol_zero(sparse_chol *ch);
+/* Add the 3x3 block (rows: components of vertex a, columns: of b); pass
+ * every ordered pair (a, b), the upper triangle is dropped. */
+void sparse_chol_add(sparse_chol *ch, int a, int b, const double *blk);
+/* The diagonal block of vertex v (before factorisation: the matrix). */
+double *sparse_chol_diag(sparse_chol *ch, int v);
+/* In place; 0, or -1 if the matrix is not positive definite. */
+int sparse_chol_factor(sparse_chol *ch);
+/* b (3 nv, vertex numbering) <- A^-1 b with the factor. */
+void sparse_chol_solve(sparse_chol *ch, double *b);
+
+#endif
