@@ -25,8 +25,13 @@ typedef struct ds_err {
 int ds_fail(ds_err *err, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* Fail with the location of the check appended, CLASS-style. */
-#define DS_FAIL(err, code, ...) ds_fail((err), (code), __VA_ARGS__)
+/* As ds_fail, with the location of the check appended to the message,
+ * CLASS-style: "what went wrong [function, file:line]", still one line. */
+int ds_fail_at(ds_err *err, int code, const char *func, const char *file, int line,
+               const char *fmt, ...) __attribute__((format(printf, 6, 7)));
+
+/* Fail with the location of the check appended (ds_fail_at). */
+#define DS_FAIL(err, code, ...) ds_fail_at((err), (code), __func__, __FILE__, __LINE__, __VA_ARGS__)
 
 /* Propagate a failing call unchanged. */
 #define DS_TRY(call)                      \
