@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "checkpoint.h"
 #include "droplet.h"
@@ -99,6 +100,57 @@ static int write_frames(const droplet_sim *s, const char *dir, int frame, ds_err
         return DS_OK;
     out_frame_name(name, sizeof name, "sheet", frame);
     return write_sheet_frame(s, dir, name, err);
+}
+
+/* ParaView collection PREFIX.pvd of the frames PREFIX_NNNN.vtu written so
+ * far (nframes numbers; those not on disk, e.g. a failed write, are left
+ * out) and PREFIX_final.vtu, each with its time.  The times follow the run
+ * loop's rule: frame 0 at t = 0, frame k at the first step with t >= k
+ * frame_dt; the series holds the t of every step, also after a resume. */
+static int write_collection(const char *dir, const char *prefix, const csv_table *series,
+                            double frame_dt, int nframes, double t_final, ds_err *err)
+{
+    int cap = nframes + 1;
+    double *times = malloc(sizeof(double) * (size_t)cap);
+    char *names = malloc(64 * (size_t)cap);
+    const char **files = malloc(sizeof(char *) * (size_t)cap);
+    if (!times || !names || !files) {
+        free(times), free(names), free(files);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory writing %s.pvd", prefix);
+    }
+    int n = 0;
+    size_t row = 0;
+    double next = frame_dt, t_last = -INFINITY;
+    for (int k = 0; k <= nframes; k++) {
+        double t = 0.0;
+        if (k == nframes) { /* the final shape, if later than the last frame */
+            snprintf(names + 64 * n, 64, "%s_final.vtu", prefix);
+            t = t_final;
+            if (!(t > t_last))
+                break;
+        } else {
+            if (k > 0) {
+                while (row < series->nrow && csv_table_get(series, row, COL_T) < next)
+                    row++;
+                if (row == series->nrow)
+                    continue; /* not reached: only the final shape is left */
+                t = csv_table_get(series, row++, COL_T);
+                next += frame_dt;
+            }
+            out_frame_name(names + 64 * n, 64, prefix, k);
+        }
+        char path[4200];
+        snprintf(path, sizeof path, "%s/%s", dir, names + 64 * n);
+        if (access(path, F_OK) == 0) {
+            files[n] = names + 64 * n;
+            times[n++] = t_last = t;
+        }
+    }
+    char name[80];
+    snprintf(name, sizeof name, "%s.pvd", prefix);
+    int rc = out_pvd_write(dir, name, n, times, files, err);
+    free(times), free(names), free(files);
+    return rc;
 }
 
 /* The observable that the series follows: the P_l amplitude for the free
@@ -212,7 +264,7 @@ static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drif
  * still take the small summary); the first failure is returned. */
 static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, const csv_table *series,
                          double rate_linear, int converged, double wall, const run_loop *lp,
-                         const char *failure, ds_err *err)
+                         double frame_dt, const char *failure, ds_err *err)
 {
     ds_err e = {0};
     int rc = DS_OK, r;
@@ -226,6 +278,9 @@ static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, cons
         KEEP_FIRST(write_sheet_frame(s, p->out_dir, "sheet_final.vtu", &e));
         KEEP_FIRST(scene_write_stress_profile(s, p->out_dir, &e));
     }
+    KEEP_FIRST(write_collection(p->out_dir, "drop", series, frame_dt, lp->frame, s->t, &e));
+    if (s->sheet)
+        KEEP_FIRST(write_collection(p->out_dir, "sheet", series, frame_dt, lp->frame, s->t, &e));
     if (substrate != SUBSTRATE_NONE)
         KEEP_FIRST(scene_write_footprint(s, p->out_dir, &e));
     KEEP_FIRST(csv_table_write(series, p->out_dir, "series.csv", &e));
@@ -342,7 +397,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     ds_err ferr = *err;
     ds_err werr = {0};
     int wrc = write_outputs(p, &s, substrate, series, rate_linear, converged,
-                            lp.wall_before + omp_get_wtime() - wall0, &lp,
+                            lp.wall_before + omp_get_wtime() - wall0, &lp, frame_dt,
                             failed ? ferr.msg : NULL, &werr);
     csv_table_free(series);
     free(w);
