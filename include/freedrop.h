@@ -25,14 +25,4 @@ double freedrop_amplitude(const mesh *m, const double *x, int l);
  * and the rms misfit of the log in *rms. */
 double fit_exponential_rate(int n, const double *t, const double *a, double *rms);
 
-struct droplet_sim;
-
-/* The decay rate of mode l as the discrete dynamics' linear response: the
- * velocity of the perturbed drop minus that of the unperturbed mesh (which
- * moves a little by itself: its discrete equilibrium is not exactly the
- * sphere), projected on the mode, s = -(da/dt)/a.  Two solves, no time
- * stepping error.  x_base: the unperturbed positions. */
-int freedrop_linear_rate(struct droplet_sim *s, const double *x_base, int l, double *rate,
-                         ds_err *err);
-
 #endif

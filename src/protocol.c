@@ -11,7 +11,7 @@
 
 #include "checkpoint.h"
 #include "droplet.h"
-#include "freedrop.h"
+#include "freedrop_rate.h"
 #include "output.h"
 #include "progress.h"
 #include "scene.h"

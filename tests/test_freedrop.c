@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "freedrop.h"
+#include "freedrop_rate.h"
 #include "params.h"
 #include "step.h"
 #include "testutil.h"
