@@ -11,9 +11,17 @@
 #   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / study-figures
 #   make fig1 ... fig9, figures, figures-paper   the paper's figures (mk/figures.mk)
 #                                                   studies and figures -> results/
+#   make PORTABLE=1 a build without -march=native (build-portable/)
 #   make clean
 
 CC       ?= gcc
+# make PORTABLE=1: the kernels without -march=native, so that the binary runs
+# on any machine of the architecture (in build-portable/; the flags are
+# recorded in summary.json, provenance.kernel_cflags)
+ifeq ($(PORTABLE),1)
+BUILD    ?= build-portable
+KERNEL_CFLAGS ?= -O3 -fno-math-errno -fno-trapping-math
+endif
 BUILD    ?= build
 OPT      ?= -O2
 WARN     := -Wall -Wextra -Werror -Wshadow -Wno-unused-parameter
@@ -169,5 +177,5 @@ meshes:
 	@sh meshes/generate.sh
 
 clean:
-	rm -rf build build-asan build-fuzz bin
+	rm -rf build build-asan build-fuzz build-portable bin
 include fuzz/fuzz.mk
