@@ -25,6 +25,7 @@ typedef struct scene_summary {
     double footprint_dx, footprint_dy; /* extents of the projected contact line */
     double theta_x_deg, theta_y_deg;   /* theta_macro of the sections along x and y */
     double volume_rel_error, energy, max_energy_increase, min_angle_deg, rcond;
+    double energy_sheet;       /* the sheet's elastic energy, part of energy (0 without sheet) */
     double volume_smooth_rel_error; /* smooth volume against 2 pi/3 (substrate) */
     double max_energy_increase_remesh; /* over the tangential-redistribution steps */
     int dense_n;

@@ -173,7 +173,10 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     const mesh *m = &s->drop;
     out->steps = s->steps;
     out->t_final = s->t;
-    out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL);
+    /* the free energy of the whole system, as series.csv and the dynamics
+     * have it: droplet (surface energies) plus the sheet's elastic energy */
+    out->energy_sheet = s->sheet ? s->sheet_energy : 0.0;
+    out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL) + s->sheet_energy;
     out->volume_rel_error = (mesh_volume(m, s->x) - s->V0) / s->V0;
     /* the smooth volume against SPEC's 2 pi/3 (exact at the start, step.c) */
     out->volume_smooth_rel_error =

@@ -68,6 +68,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "volume_rel_error", sum->volume_rel_error);
     out_json_num(&j, "volume_smooth_rel_error", sum->volume_smooth_rel_error);
     out_json_num(&j, "energy", sum->energy);
+    out_json_num(&j, "energy_sheet", sum->energy_sheet);
     out_json_num(&j, "max_energy_increase", sum->max_energy_increase);
     out_json_num(&j, "max_energy_increase_remesh", sum->max_energy_increase_remesh);
     out_json_num(&j, "min_angle_deg", sum->min_angle_deg);
