@@ -61,4 +61,11 @@ void contact_line_normals(const mesh *m, const contact_line_edges *ce, const dou
 void contact_line_cap_tangents(const mesh *m, const contact_line_edges *ce, const double *x,
                                double *uc, double *t);
 
+/* Centroid of the contact-line vertices in the (x, y) plane (c[2]: their
+ * mean z), the plain vertex mean: the line position of series.csv
+ * (line_cx, line_cy, line_radius) and of the equilibrium test.  The
+ * measurements of summary.json use the length-weighted centroid of the
+ * line's mean plane instead (contact_line_plane, metrics.h). */
+void contact_line_vertex_centroid(const mesh *m, const double *x, double c[3]);
+
 #endif

@@ -376,3 +376,12 @@ void contact_line_cap_tangents(const mesh *m, const contact_line_edges *ce, cons
     }
 }
 
+void contact_line_vertex_centroid(const mesh *m, const double *x, double c[3])
+{
+    c[0] = c[1] = c[2] = 0.0;
+    for (int k = 0; k < m->ncl; k++)
+        for (int a = 0; a < 3; a++)
+            c[a] += x[3 * m->cl[k] + a];
+    for (int a = 0; a < 3; a++)
+        c[a] /= m->ncl > 0 ? m->ncl : 1;
+}

@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "vec3.h"
+
 double droplet_free_energy(const mesh *m, const double *x, double cos_theta_eq, double *A_lg,
                            double *A_sl)
 {
@@ -106,10 +108,10 @@ void capillary_stiffness_eval(capillary_stiffness *L, const mesh *m, const doubl
                 e1[q] = x[3 * b + q] - x[3 * a + q];
                 e2[q] = x[3 * c + q] - x[3 * a + q];
             }
-            double dot = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+            double dot = vdot(e1, e2);
             double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                             e1[0] * e2[1] - e1[1] * e2[0]};
-            double w = 0.5 * dot / sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+            double w = 0.5 * dot / vnorm(cr);
             L->val[find_col(L, b, c)] -= w;
             L->val[find_col(L, c, b)] -= w;
             L->val[L->start[b]] += w;
@@ -159,7 +161,7 @@ double droplet_volume_sag(const mesh *m, const double *x, double *n)
         double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
         double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                        e1[0] * e2[1] - e1[1] * e2[0]};
-        double area = 0.5 * sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]), s = 0;
+        double area = 0.5 * vnorm(N), s = 0;
         for (int k = 0; k < 3; k++) {
             int i = v[k], j = v[(k + 1) % 3];
             for (int q = 0; q < 3; q++)

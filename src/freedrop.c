@@ -4,6 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "vec3.h"
+
 double legendre_p(int l, double x)
 {
     double p0 = 1.0, p1 = x;
@@ -50,7 +52,7 @@ void freedrop_perturb(const mesh *m, double *x, int l, double A, double a)
 {
     for (int i = 0; i < m->nv; i++) {
         double *r = x + 3 * i;
-        double len = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        double len = vnorm(r);
         double rad = a * (1.0 + A * legendre_p(l, r[2] / len));
         for (int k = 0; k < 3; k++)
             r[k] *= rad / len;
@@ -77,7 +79,7 @@ double freedrop_amplitude(const mesh *m, const double *x, int l)
     for (int i = 0; i < m->nv; i++) {
         const double *q = x + 3 * i;
         double d[3] = {q[0] - c[0], q[1] - c[1], q[2] - c[2]};
-        double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double r = vnorm(d);
         double phi[5] = {1.0, d[0] / r, d[1] / r, d[2] / r, legendre_p(l, d[2] / r)};
         for (int a = 0; a < 5; a++) {
             rhs[a] += phi[a] * r;

@@ -9,6 +9,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "vec3.h"
+
 #define EXT_NFIT 12 /* vertices in the fit (6 coefficients) */
 #define EXT_NMAX 48 /* and those tied with the 12th (symmetric meshes) */
 
@@ -17,9 +19,9 @@ static void plane_coords(const double *p, const double c[3], const double n[3], 
                          const double e2[3], double s0, double t0, double *s, double *t, double *z)
 {
     double r[3] = {p[0] - c[0], p[1] - c[1], p[2] - c[2]};
-    *s = r[0] * e1[0] + r[1] * e1[1] + r[2] * e1[2] - s0;
-    *t = r[0] * e2[0] + r[1] * e2[1] + r[2] * e2[2] - t0;
-    *z = r[0] * n[0] + r[1] * n[1] + r[2] * n[2];
+    *s = vdot(r, e1) - s0;
+    *t = vdot(r, e2) - t0;
+    *z = vdot(r, n);
 }
 
 double surface_extremum(const mesh *m, const double *x, const double c[3], const double n[3],
@@ -48,8 +50,8 @@ double surface_extremum(const mesh *m, const double *x, const double c[3], const
     double u0[3];
     for (int q = 0; q < 3; q++)
         u0[q] = x[3 * v0 + q] - c[q];
-    double s0 = u0[0] * e1[0] + u0[1] * e1[1] + u0[2] * e1[2];
-    double t0 = u0[0] * e2[0] + u0[1] * e2[1] + u0[2] * e2[2];
+    double s0 = vdot(u0, e1);
+    double t0 = vdot(u0, e2);
     /* the 12th smallest distance from the extremal vertex, then every vertex
      * within it (ties included, so that the set does not depend on the
      * order).  Distances in space, not in the plane: a cap beyond 90 deg

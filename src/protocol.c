@@ -9,6 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "vec3.h"
+
 #include "checkpoint.h"
 #include "droplet.h"
 #include "freedrop_rate.h"
@@ -202,13 +204,13 @@ static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, do
     for (int i = 0; i < m->nv; i++)
         if (m->vclass[i] == VTX_CAP || s->substrate == SUBSTRATE_NONE) {
             const double *v = s->u + 3 * i, *n = nrm + 3 * i;
-            double un = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+            double un = vdot(v, n);
             sum += A[i] * un * un;
             area += A[i];
         }
     for (int k = 0; k < m->ncl && s->substrate != SUBSTRATE_NONE; k++) {
         const double *v = s->u + 3 * m->cl[k], *nu = s->nu_cl + 3 * k;
-        vl = fmax(vl, fabs(v[0] * nu[0] + v[1] * nu[1] + v[2] * nu[2]));
+        vl = fmax(vl, fabs(vdot(v, nu)));
     }
     *rms_normal = area > 0 ? sqrt(sum / area) : 0;
     *line = vl;
@@ -218,13 +220,9 @@ static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, do
 static void line_geometry(const droplet_sim *s, double *r, double *cx, double *cy)
 {
     const mesh *m = &s->drop;
-    double x = 0, y = 0, rr = 0;
-    for (int k = 0; k < m->ncl; k++) {
-        x += s->x[3 * m->cl[k]];
-        y += s->x[3 * m->cl[k] + 1];
-    }
-    x /= m->ncl > 0 ? m->ncl : 1;
-    y /= m->ncl > 0 ? m->ncl : 1;
+    double c[3], rr = 0;
+    contact_line_vertex_centroid(m, s->x, c);
+    double x = c[0], y = c[1];
     for (int k = 0; k < m->ncl; k++)
         rr += hypot(s->x[3 * m->cl[k]] - x, s->x[3 * m->cl[k] + 1] - y);
     *r = m->ncl > 0 ? rr / m->ncl : 0;

@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "vec3.h"
+
 void remesh_defaults(remesh_opts *o)
 {
     o->relax = 0.3;
@@ -61,7 +63,7 @@ static void smooth_class(const mesh *m, double *x, int cls, double relax, const 
                 mean[c] += x[3 * m->vv_list[q] + c] / deg;
         double d[3] = {mean[0] - x[3 * i], mean[1] - x[3 * i + 1], mean[2] - x[3 * i + 2]};
         const double *n = nrm + 3 * i;
-        double dn = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+        double dn = vdot(d, n);
         for (int c = 0; c < 3; c++)
             xn[3 * i + c] = x[3 * i + c] + relax * (d[c] - dn * n[c]);
     }

@@ -11,6 +11,7 @@
 #include "droplet.h"
 #include "freedrop.h"
 #include "metrics.h"
+#include "vec3.h"
 #include "wrinkles.h"
 
 /* ripples count as wrinkles above this fraction of the smooth height span
@@ -55,27 +56,24 @@ double scene_micro_angle_substrate(droplet_sim *s, int own)
     double *t = uc + 3 * m->ncl;
     contact_line_cap_tangents(m, &s->ce, s->x, uc, t);
     contact_line_lengths(m, s->x, s->l_cl);
+    /* which way is into the drop: towards the line's centroid */
+    double cen[3];
+    contact_line_vertex_centroid(m, s->x, cen);
     double a = 0, wsum = 0;
     for (int k = 0; k < m->ncl; k++) {
         const double *nb = s->nbase + 3 * m->cl[k], *tk = t + 3 * k, *u = uc + 3 * k;
         /* the substrate's tangent perpendicular to the line, into the drop */
-        double w[3] = {nb[1] * tk[2] - nb[2] * tk[1], nb[2] * tk[0] - nb[0] * tk[2],
-                       nb[0] * tk[1] - nb[1] * tk[0]};
+        double w[3];
+        vcross(nb, tk, w);
         const double *xc = s->x + 3 * m->cl[k];
-        double cx = 0, cy = 0;
-        for (int j = 0; j < m->ncl; j++) {
-            cx += s->x[3 * m->cl[j]] / m->ncl;
-            cy += s->x[3 * m->cl[j] + 1] / m->ncl;
-        }
-        if (w[0] * (cx - xc[0]) + w[1] * (cy - xc[1]) < 0)
+        if (w[0] * (cen[0] - xc[0]) + w[1] * (cen[1] - xc[1]) < 0)
             for (int q = 0; q < 3; q++)
                 w[q] = -w[q];
-        double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-                       u[0] * w[1] - u[1] * w[0]};
-        double ang = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
-                           u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+        double c[3];
+        vcross(u, w, c);
+        double ang = atan2(vnorm(c), vdot(u, w));
         /* the cap below the substrate plane: beyond 180 degrees */
-        if (u[0] * nb[0] + u[1] * nb[1] + u[2] * nb[2] > 0)
+        if (vdot(u, nb) > 0)
             ang = 2 * M_PI - ang;
         a += ang * s->l_cl[k];
         wsum += s->l_cl[k];

@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "vec3.h"
+
 /* ---- set-up ---- */
 
 void sheet_sim_free(sheet_sim *s)
@@ -296,7 +298,7 @@ static void tension_stress(const sheet_sim *s, const double *x, double *T)
         double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
         double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                        e1[0] * e2[1] - e1[1] * e2[0]};
-        double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        double len = vnorm(n);
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
                 T[9 * t + 3 * i + j] = s->tension * ((i == j) - n[i] * n[j] / (len * len));
