@@ -75,17 +75,12 @@ void sheet_contact_follow(const sheet_contact *c, const mesh *sheet, const doubl
 void sheet_contact_transfer(const sheet_contact *c, const mesh *sheet, const double *fd,
                             double *fs);
 
-/* Unit normal of the wetted base at every base vertex, pointing out of the
- * droplet (into the sheet), from the base triangles only (3*nv, entries of
- * non-base vertices untouched). */
 /* Normal of the sheet's own triangles at each base vertex: the sheet's
  * area-weighted vertex normals interpolated in the triangle below it
  * (barycentric), unsmoothed by the transfer; contact-line vertices only,
- * oriented and stored as sheet_contact_normals. */
+ * oriented and stored as sheet_contact_normals (src/coupling_own.c). */
 void sheet_contact_own_normals(const sheet_contact *c, const mesh *sheet, const double *xs,
                                double *n);
-
-void base_vertex_normals(const mesh *drop, const double *xd, double *n);
 
 /* Normal of the interpolated sheet surface z(x, y) = sum_k W_k(x, y) z_k
  * at each base vertex (barycentric: the holding triangle's normal): the

@@ -52,4 +52,10 @@ typedef struct capillary_stiffness {
 int capillary_stiffness_init(capillary_stiffness *L, const mesh *m);
 void capillary_stiffness_eval(capillary_stiffness *L, const mesh *m, const double *x, int tag);
 void capillary_stiffness_free(capillary_stiffness *L);
+
+/* Unit normal of the wetted base at every base vertex, pointing out of the
+ * droplet (into the substrate), from the base triangles only (3*nv, entries
+ * of non-base vertices untouched). */
+void base_vertex_normals(const mesh *drop, const double *xd, double *n);
+
 #endif

@@ -182,3 +182,32 @@ double droplet_volume_smooth(const mesh *m, const double *x)
     free(n);
     return v;
 }
+
+/* Moved whole from coupling.c (issue 13): droplet geometry, no sheet. */
+void base_vertex_normals(const mesh *drop, const double *xd, double *n)
+{
+    for (int i = 0; i < drop->nv; i++)
+        if (drop->vclass[i] == VTX_BASE || drop->vclass[i] == VTX_CONTACT)
+            n[3 * i] = n[3 * i + 1] = n[3 * i + 2] = 0;
+    for (int t = 0; t < drop->nt; t++) {
+        if (drop->tri_tag[t] != MESH_TAG_BASE)
+            continue;
+        const int *v = drop->tri + 3 * t;
+        const double *a = xd + 3 * v[0], *b = xd + 3 * v[1], *d = xd + 3 * v[2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        double e2[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+        double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        for (int k = 0; k < 3; k++)
+            for (int q = 0; q < 3; q++)
+                n[3 * v[k] + q] += N[q]; /* area weighted */
+    }
+    for (int i = 0; i < drop->nv; i++)
+        if (drop->vclass[i] == VTX_BASE || drop->vclass[i] == VTX_CONTACT) {
+            double *p = n + 3 * i;
+            double l = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+            p[0] /= l;
+            p[1] /= l;
+            p[2] /= l;
+        }
+}
