@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "small_solve.h"
 #include "vec3.h"
 
 /* The vertex of triangle t that is neither a nor b. */
@@ -227,44 +228,6 @@ static void line_tangent(const mesh *m, const double *x, int k, double *t)
     vnormalize(t);
 }
 
-/* Solve the n x n row-major system A y = b in place (y returned in b) by
- * elimination with partial pivoting; 0 if a pivot falls below tol times the
- * largest entry. */
-static int solve_small(int n, double *A, double *b, double tol)
-{
-    double scale = 0.0;
-    for (int i = 0; i < n * n; i++)
-        scale = fmax(scale, fabs(A[i]));
-    for (int c = 0; c < n; c++) {
-        int piv = c;
-        for (int i = c + 1; i < n; i++)
-            if (fabs(A[i * n + c]) > fabs(A[piv * n + c]))
-                piv = i;
-        if (!(fabs(A[piv * n + c]) > tol * scale))
-            return 0;
-        for (int j = 0; j < n && piv != c; j++) {
-            double tmp = A[c * n + j];
-            A[c * n + j] = A[piv * n + j];
-            A[piv * n + j] = tmp;
-        }
-        double tmp = b[c];
-        b[c] = b[piv];
-        b[piv] = tmp;
-        for (int i = c + 1; i < n; i++) {
-            double f = A[i * n + c] / A[c * n + c];
-            for (int j = c; j < n; j++)
-                A[i * n + j] -= f * A[c * n + j];
-            b[i] -= f * b[c];
-        }
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        for (int j = i + 1; j < n; j++)
-            b[i] -= A[i * n + j] * b[j];
-        b[i] /= A[i * n + i];
-    }
-    return 1;
-}
-
 /* Unit direction u into one side (0 cap, 1 base) of contact-line vertex k,
  * tangent to that surface and perpendicular to the line tangent t.  Start:
  * the mean direction into the two adjacent triangles of that side (first
@@ -310,7 +273,7 @@ static void side_tangent(const mesh *m, const contact_line_edges *ce, const doub
             r[a] += phi[a] * eta;
         }
     }
-    if (!solve_small(5, A, r, 1e-10))
+    if (!small_solve(5, A, r, 1e-10))
         return;
     for (int i = 0; i < 3; i++)
         u[i] += r[1] * n[i];   /* d eta / d sigma = g */

@@ -1,6 +1,7 @@
 /* freedrop.c -- spherical-harmonic perturbation and its decay measurement. */
 #include "freedrop.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -75,34 +76,24 @@ double freedrop_amplitude(const mesh *m, const double *x, int l)
      * that the vertices sample. */
     double c[3];
     centroid(m, x, c);
-    double N[5][5] = {{0}}, rhs[5] = {0};
+    /* the design matrix (nv x 5) and the radii, solved by QR (dgels) */
+    double *Phi = malloc(sizeof(double) * 6 * (size_t)m->nv);
+    if (!Phi)
+        return NAN;
+    double *rad = Phi + 5 * (size_t)m->nv;
     for (int i = 0; i < m->nv; i++) {
         const double *q = x + 3 * i;
         double d[3] = {q[0] - c[0], q[1] - c[1], q[2] - c[2]};
         double r = vnorm(d);
         double phi[5] = {1.0, d[0] / r, d[1] / r, d[2] / r, legendre_p(l, d[2] / r)};
-        for (int a = 0; a < 5; a++) {
-            rhs[a] += phi[a] * r;
-            for (int b = 0; b < 5; b++)
-                N[a][b] += phi[a] * phi[b];
-        }
+        for (int a = 0; a < 5; a++)
+            Phi[5 * (size_t)i + a] = phi[a];
+        rad[i] = r;
     }
-    /* Gaussian elimination; N is symmetric positive definite for nv >= 5 */
-    for (int k = 0; k < 5; k++)
-        for (int r = k + 1; r < 5; r++) {
-            double f = N[r][k] / N[k][k];
-            for (int q = k; q < 5; q++)
-                N[r][q] -= f * N[k][q];
-            rhs[r] -= f * rhs[k];
-        }
-    double sol[5];
-    for (int k = 4; k >= 0; k--) {
-        double acc = rhs[k];
-        for (int q = k + 1; q < 5; q++)
-            acc -= N[k][q] * sol[q];
-        sol[k] = acc / N[k][k];
-    }
-    return sol[4] / sol[0];
+    int bad = m->nv < 5 || LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', m->nv, 5, 1, Phi, 5, rad, 1) != 0;
+    double amp = bad ? NAN : rad[4] / rad[0];
+    free(Phi);
+    return amp;
 }
 
 double fit_exponential_rate(int n, const double *t, const double *a, double *rms)

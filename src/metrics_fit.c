@@ -31,6 +31,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "small_solve.h"
 #include "vec3.h"
 
 #define FIT_MAX_ITER 100
@@ -42,54 +43,11 @@ typedef struct karimaki {
     double o[2];   /* reference point O */
 } karimaki;
 
-/* Solve the 3x3 system A y = b by Gaussian elimination with partial
- * pivoting; returns 0 if a pivot falls below tol times the largest entry. */
-static int solve3(double A[3][3], double b[3], double y[3], double tol)
-{
-    double scale = 0.0;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            scale = fmax(scale, fabs(A[i][j]));
-    if (!(scale > 0.0))
-        return 0;
-    for (int col = 0; col < 3; col++) {
-        int piv = col;
-        for (int i = col + 1; i < 3; i++)
-            if (fabs(A[i][col]) > fabs(A[piv][col]))
-                piv = i;
-        if (fabs(A[piv][col]) <= tol * scale)
-            return 0;
-        if (piv != col) {
-            for (int j = 0; j < 3; j++) {
-                double t = A[col][j];
-                A[col][j] = A[piv][j];
-                A[piv][j] = t;
-            }
-            double t = b[col];
-            b[col] = b[piv];
-            b[piv] = t;
-        }
-        for (int i = col + 1; i < 3; i++) {
-            double f = A[i][col] / A[col][col];
-            for (int j = col; j < 3; j++)
-                A[i][j] -= f * A[col][j];
-            b[i] -= f * b[col];
-        }
-    }
-    for (int i = 2; i >= 0; i--) {
-        double s = b[i];
-        for (int j = i + 1; j < 3; j++)
-            s -= A[i][j] * y[j];
-        y[i] = s / A[i][i];
-    }
-    return 1;
-}
-
 /* Algebraic (Kasa) circle: minimise sum wt (u^2 + w^2 + B u + C w + D)^2.
  * Returns 0 if the points are (nearly) collinear or the radius is huge. */
 static int kasa_circle(int n, const double *q, const double *wt, double centre[2], double *radius)
 {
-    double A[3][3] = {{0}}, b[3] = {0}, y[3];
+    double A[3][3] = {{0}}, b[3] = {0};
     for (int i = 0; i < n; i++) {
         double u = q[2 * i], w = q[2 * i + 1], wi = wt ? wt[i] : 1.0;
         double row[3] = {u, w, 1.0}, rhs = -(u * u + w * w);
@@ -99,8 +57,9 @@ static int kasa_circle(int n, const double *q, const double *wt, double centre[2
             b[r] += wi * row[r] * rhs;
         }
     }
-    if (!solve3(A, b, y, 1e-12))
+    if (!small_solve(3, &A[0][0], b, 1e-12))
         return 0;
+    const double *y = b;
     centre[0] = -0.5 * y[0];
     centre[1] = -0.5 * y[1];
     double r2 = centre[0] * centre[0] + centre[1] * centre[1] - y[2];
@@ -211,10 +170,12 @@ static int karimaki_refine(karimaki *k, int n, const double *q, const double *wt
                 Ad[a][a] += lambda * (A[a][a] > 0.0 ? A[a][a] : 1.0);
                 gd[a] = g[a];
             }
-            if (!solve3(Ad, gd, step, 1e-15)) {
+            if (!small_solve(3, &Ad[0][0], gd, 1e-15)) {
                 lambda *= 10.0;
                 continue;
             }
+            for (int a = 0; a < 3; a++)
+                step[a] = gd[a];
             karimaki trial = *k;
             trial.kappa += step[0];
             trial.d += step[1];
