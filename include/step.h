@@ -107,7 +107,7 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
  * it stays, and folds the cap's first row of triangles on the fine mesh. */
 #define SHEET_LOAD_RAMP 0.05
 /* relative drift of the smooth volume from 2 pi/3 that moves the polyhedron's
- * target (src/step.c retarget_volume): 1e-4, i.e. lengths within 3e-5, well
+ * target (src/integrator.c retarget_volume): 1e-4, i.e. lengths within 3e-5, well
  * below the smooth volume's own error (8e-4 coarse, 1.3e-4 fine) */
 #define DS_VOLUME_RETARGET_TOL 1e-4
 

@@ -176,7 +176,7 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     out->energy_sheet = s->sheet ? s->sheet_energy : 0.0;
     out->energy = droplet_free_energy(m, s->x, s->cos_theta_eq, NULL, NULL) + s->sheet_energy;
     out->volume_rel_error = (mesh_volume(m, s->x) - s->V0) / s->V0;
-    /* the smooth volume against SPEC's 2 pi/3 (exact at the start, step.c) */
+    /* the smooth volume against SPEC's 2 pi/3 (exact at the start, src/step.c droplet_sim_init) */
     out->volume_smooth_rel_error =
         s->substrate != SUBSTRATE_NONE ? droplet_volume_smooth(m, s->x) / (2 * M_PI / 3) - 1 : NAN;
     out->min_angle_deg = mesh_min_angle_deg(m, s->x);
