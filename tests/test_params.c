@@ -189,9 +189,24 @@ static void names_round_trip(void)
     check(ok, "names", "protocol and lateral names as on the command line");
 }
 
+/* DS_FAIL appends where the check sits, CLASS-style, on the same line:
+ * "... [function, src/params.c:LINE]". */
+static void errors_carry_their_location(void)
+{
+    ds_params p;
+    ds_err err;
+    int rc = parse_line("run --protocol clamped --theta-eq 5", &p, &err);
+    const char *at = strstr(err.msg, ", src/params.c:");
+    int line = 0;
+    int located = at && sscanf(at, ", src/params.c:%d]", &line) == 1 && line > 0;
+    check(rc == DS_EINPUT && located && !strchr(err.msg, '\n') && err.msg[strlen(err.msg) - 1] == ']',
+          "errors_carry_their_location", "\"%s\"", err.msg);
+}
+
 int main(int argc, char **argv)
 {
     bad_values_are_rejected();
+    errors_carry_their_location();
     good_lines_parse(argc > 0 ? argv[0] : "");
     defaults_match_spec();
     moduli_match_spec();
