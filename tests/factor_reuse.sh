@@ -69,7 +69,7 @@ for scene in "rigid --protocol rigid --theta-eq 60 --t-end 0.1" \
     "$tmp/${name}_default/summary.json" ""
 done
 # Reuse must really run where the cost model says it pays: with --lu double
-# a fresh coarse solve costs ~10 GMRES iterations (src/system.c), the rigid
+# a fresh coarse solve costs ~10 GMRES iterations (src/system_solve.c), the rigid
 # plane's reusing solves need ~7, so most solves must reuse.  (With the
 # default --lu mixed a fresh solve costs ~6 and the coarse sheet scenes above
 # rightly factor every solve; the old test's rigid "more reuses than fresh"

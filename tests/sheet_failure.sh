@@ -1,7 +1,7 @@
 #!/bin/sh
 # A numerical failure found after the sheet has moved (docs/model.md section 8)
 # must leave every file of the run at the same last good state: the clamped
-# scene (coarse) with the test hook DS_FAULT_SHEET_NAN_STEP=3 (src/step.c: the
+# scene (coarse) with the test hook DS_FAULT_SHEET_NAN_STEP=3 (src/sheet_step.c: the
 # sheet step of step 3 puts a NaN into the sheet under the droplet) must stop
 # with exit 3 after two good steps, and its summary, series.csv, droplet and
 # sheet VTU, stress profile and footprint must be those of a run that simply
