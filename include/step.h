@@ -16,8 +16,8 @@
 #include "mesh.h"
 #include "droplet.h"
 #include "coupling.h"
-#include "metrics.h"
-#include "sheet.h"
+#include "contact_line.h"
+#include "sheet_solver.h"
 #include "params.h"
 #include "stokes_panel.h"
 #include "system.h"
@@ -56,6 +56,7 @@ typedef struct droplet_sim {
      * backward-Euler step of its friction dynamics (or a static relaxation)
      * under the forces of the wetted base (docs/model.md section 8) */
     sheet_sim *sheet;     /* owned when non-NULL */
+    sheet_solver solver;  /* its quasi-static solver (work space, kept factor) */
     sheet_contact contact;
     double *fsheet;       /* 3 nv_sheet: forces of the droplet on the sheet */
     double *xsheet_old;   /* 3 nv_sheet: sheet positions before the last relaxation */
@@ -106,7 +107,7 @@ int droplet_sim_step(droplet_sim *s, double dt, ds_err *err);
  * it stays, and folds the cap's first row of triangles on the fine mesh. */
 #define SHEET_LOAD_RAMP 0.05
 /* relative drift of the smooth volume from 2 pi/3 that moves the polyhedron's
- * target (src/step.c retarget_volume): 1e-4, i.e. lengths within 3e-5, well
+ * target (src/integrator.c retarget_volume): 1e-4, i.e. lengths within 3e-5, well
  * below the smooth volume's own error (8e-4 coarse, 1.3e-4 fine) */
 #define DS_VOLUME_RETARGET_TOL 1e-4
 

@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "vec3.h"
+
 double droplet_free_energy(const mesh *m, const double *x, double cos_theta_eq, double *A_lg,
                            double *A_sl)
 {
@@ -106,10 +108,10 @@ void capillary_stiffness_eval(capillary_stiffness *L, const mesh *m, const doubl
                 e1[q] = x[3 * b + q] - x[3 * a + q];
                 e2[q] = x[3 * c + q] - x[3 * a + q];
             }
-            double dot = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+            double dot = vdot(e1, e2);
             double cr[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                             e1[0] * e2[1] - e1[1] * e2[0]};
-            double w = 0.5 * dot / sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+            double w = 0.5 * dot / vnorm(cr);
             L->val[find_col(L, b, c)] -= w;
             L->val[find_col(L, c, b)] -= w;
             L->val[L->start[b]] += w;
@@ -159,7 +161,7 @@ double droplet_volume_sag(const mesh *m, const double *x, double *n)
         double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
         double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                        e1[0] * e2[1] - e1[1] * e2[0]};
-        double area = 0.5 * sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]), s = 0;
+        double area = 0.5 * vnorm(N), s = 0;
         for (int k = 0; k < 3; k++) {
             int i = v[k], j = v[(k + 1) % 3];
             for (int q = 0; q < 3; q++)
@@ -179,4 +181,33 @@ double droplet_volume_smooth(const mesh *m, const double *x)
     v += droplet_volume_sag(m, x, n);
     free(n);
     return v;
+}
+
+/* Moved whole from coupling.c (issue 13): droplet geometry, no sheet. */
+void base_vertex_normals(const mesh *drop, const double *xd, double *n)
+{
+    for (int i = 0; i < drop->nv; i++)
+        if (drop->vclass[i] == VTX_BASE || drop->vclass[i] == VTX_CONTACT)
+            n[3 * i] = n[3 * i + 1] = n[3 * i + 2] = 0;
+    for (int t = 0; t < drop->nt; t++) {
+        if (drop->tri_tag[t] != MESH_TAG_BASE)
+            continue;
+        const int *v = drop->tri + 3 * t;
+        const double *a = xd + 3 * v[0], *b = xd + 3 * v[1], *d = xd + 3 * v[2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        double e2[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+        double N[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+        for (int k = 0; k < 3; k++)
+            for (int q = 0; q < 3; q++)
+                n[3 * v[k] + q] += N[q]; /* area weighted */
+    }
+    for (int i = 0; i < drop->nv; i++)
+        if (drop->vclass[i] == VTX_BASE || drop->vclass[i] == VTX_CONTACT) {
+            double *p = n + 3 * i;
+            double l = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+            p[0] /= l;
+            p[1] /= l;
+            p[2] /= l;
+        }
 }

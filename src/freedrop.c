@@ -1,12 +1,11 @@
 /* freedrop.c -- spherical-harmonic perturbation and its decay measurement. */
 #include "freedrop.h"
 
-#include <string.h>
-
-#include "step.h"
-
+#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
+
+#include "vec3.h"
 
 double legendre_p(int l, double x)
 {
@@ -54,7 +53,7 @@ void freedrop_perturb(const mesh *m, double *x, int l, double A, double a)
 {
     for (int i = 0; i < m->nv; i++) {
         double *r = x + 3 * i;
-        double len = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        double len = vnorm(r);
         double rad = a * (1.0 + A * legendre_p(l, r[2] / len));
         for (int k = 0; k < 3; k++)
             r[k] *= rad / len;
@@ -77,34 +76,24 @@ double freedrop_amplitude(const mesh *m, const double *x, int l)
      * that the vertices sample. */
     double c[3];
     centroid(m, x, c);
-    double N[5][5] = {{0}}, rhs[5] = {0};
+    /* the design matrix (nv x 5) and the radii, solved by QR (dgels) */
+    double *Phi = malloc(sizeof(double) * 6 * (size_t)m->nv);
+    if (!Phi)
+        return NAN;
+    double *rad = Phi + 5 * (size_t)m->nv;
     for (int i = 0; i < m->nv; i++) {
         const double *q = x + 3 * i;
         double d[3] = {q[0] - c[0], q[1] - c[1], q[2] - c[2]};
-        double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double r = vnorm(d);
         double phi[5] = {1.0, d[0] / r, d[1] / r, d[2] / r, legendre_p(l, d[2] / r)};
-        for (int a = 0; a < 5; a++) {
-            rhs[a] += phi[a] * r;
-            for (int b = 0; b < 5; b++)
-                N[a][b] += phi[a] * phi[b];
-        }
+        for (int a = 0; a < 5; a++)
+            Phi[5 * (size_t)i + a] = phi[a];
+        rad[i] = r;
     }
-    /* Gaussian elimination; N is symmetric positive definite for nv >= 5 */
-    for (int k = 0; k < 5; k++)
-        for (int r = k + 1; r < 5; r++) {
-            double f = N[r][k] / N[k][k];
-            for (int q = k; q < 5; q++)
-                N[r][q] -= f * N[k][q];
-            rhs[r] -= f * rhs[k];
-        }
-    double sol[5];
-    for (int k = 4; k >= 0; k--) {
-        double acc = rhs[k];
-        for (int q = k + 1; q < 5; q++)
-            acc -= N[k][q] * sol[q];
-        sol[k] = acc / N[k][k];
-    }
-    return sol[4] / sol[0];
+    int bad = m->nv < 5 || LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', m->nv, 5, 1, Phi, 5, rad, 1) != 0;
+    double amp = bad ? NAN : rad[4] / rad[0];
+    free(Phi);
+    return amp;
 }
 
 double fit_exponential_rate(int n, const double *t, const double *a, double *rms)
@@ -128,34 +117,4 @@ double fit_exponential_rate(int n, const double *t, const double *a, double *rms
         *rms = sqrt(e / n);
     }
     return -slope;
-}
-
-int freedrop_linear_rate(struct droplet_sim *s, const double *x_base, int l, double *rate,
-                         ds_err *err)
-{
-    int n = 3 * s->drop.nv;
-    double *xp = malloc(sizeof(double) * (size_t)n), *u0 = malloc(sizeof(double) * (size_t)n);
-    if (!xp || !u0) {
-        free(xp);
-        free(u0);
-        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
-    }
-    memcpy(xp, s->x, sizeof(double) * (size_t)n);
-    memcpy(s->x, x_base, sizeof(double) * (size_t)n);
-    int rc = droplet_sim_velocities(s, 0.0, err);
-    memcpy(u0, s->u, sizeof(double) * (size_t)n);
-    memcpy(s->x, xp, sizeof(double) * (size_t)n);
-    if (rc == DS_OK)
-        rc = droplet_sim_velocities(s, 0.0, err);
-    if (rc == DS_OK) {
-        double a0 = freedrop_amplitude(&s->drop, xp, l);
-        double eps = 1e-4 / (s->max_speed > 0 ? s->max_speed : 1.0);
-        for (int k = 0; k < n; k++)
-            s->work[k] = xp[k] + eps * (s->u[k] - u0[k]);
-        double a1 = freedrop_amplitude(&s->drop, s->work, l);
-        *rate = -(a1 - a0) / eps / a0;
-    }
-    free(xp);
-    free(u0);
-    return rc;
 }

@@ -7,10 +7,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
+
+#include "vec3.h"
 
 #include "checkpoint.h"
 #include "droplet.h"
-#include "freedrop.h"
+#include "freedrop_rate.h"
 #include "output.h"
 #include "progress.h"
 #include "scene.h"
@@ -101,6 +104,57 @@ static int write_frames(const droplet_sim *s, const char *dir, int frame, ds_err
     return write_sheet_frame(s, dir, name, err);
 }
 
+/* ParaView collection PREFIX.pvd of the frames PREFIX_NNNN.vtu written so
+ * far (nframes numbers; those not on disk, e.g. a failed write, are left
+ * out) and PREFIX_final.vtu, each with its time.  The times follow the run
+ * loop's rule: frame 0 at t = 0, frame k at the first step with t >= k
+ * frame_dt; the series holds the t of every step, also after a resume. */
+static int write_collection(const char *dir, const char *prefix, const csv_table *series,
+                            double frame_dt, int nframes, double t_final, ds_err *err)
+{
+    int cap = nframes + 1;
+    double *times = malloc(sizeof(double) * (size_t)cap);
+    char *names = malloc(64 * (size_t)cap);
+    const char **files = malloc(sizeof(char *) * (size_t)cap);
+    if (!times || !names || !files) {
+        free(times), free(names), free(files);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory writing %s.pvd", prefix);
+    }
+    int n = 0;
+    size_t row = 0;
+    double next = frame_dt, t_last = -INFINITY;
+    for (int k = 0; k <= nframes; k++) {
+        double t = 0.0;
+        if (k == nframes) { /* the final shape, if later than the last frame */
+            snprintf(names + 64 * n, 64, "%s_final.vtu", prefix);
+            t = t_final;
+            if (!(t > t_last))
+                break;
+        } else {
+            if (k > 0) {
+                while (row < series->nrow && csv_table_get(series, row, COL_T) < next)
+                    row++;
+                if (row == series->nrow)
+                    continue; /* not reached: only the final shape is left */
+                t = csv_table_get(series, row++, COL_T);
+                next += frame_dt;
+            }
+            out_frame_name(names + 64 * n, 64, prefix, k);
+        }
+        char path[4200];
+        snprintf(path, sizeof path, "%s/%s", dir, names + 64 * n);
+        if (access(path, F_OK) == 0) {
+            files[n] = names + 64 * n;
+            times[n++] = t_last = t;
+        }
+    }
+    char name[80];
+    snprintf(name, sizeof name, "%s.pvd", prefix);
+    int rc = out_pvd_write(dir, name, n, times, files, err);
+    free(times), free(names), free(files);
+    return rc;
+}
+
 /* The observable that the series follows: the P_l amplitude for the free
  * drop, the mean contact angle for a droplet on a substrate. */
 static double observable(droplet_sim *s)
@@ -150,13 +204,13 @@ static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, do
     for (int i = 0; i < m->nv; i++)
         if (m->vclass[i] == VTX_CAP || s->substrate == SUBSTRATE_NONE) {
             const double *v = s->u + 3 * i, *n = nrm + 3 * i;
-            double un = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+            double un = vdot(v, n);
             sum += A[i] * un * un;
             area += A[i];
         }
     for (int k = 0; k < m->ncl && s->substrate != SUBSTRATE_NONE; k++) {
         const double *v = s->u + 3 * m->cl[k], *nu = s->nu_cl + 3 * k;
-        vl = fmax(vl, fabs(v[0] * nu[0] + v[1] * nu[1] + v[2] * nu[2]));
+        vl = fmax(vl, fabs(vdot(v, nu)));
     }
     *rms_normal = area > 0 ? sqrt(sum / area) : 0;
     *line = vl;
@@ -166,13 +220,9 @@ static void shape_speeds(const droplet_sim *s, double *w, double *rms_normal, do
 static void line_geometry(const droplet_sim *s, double *r, double *cx, double *cy)
 {
     const mesh *m = &s->drop;
-    double x = 0, y = 0, rr = 0;
-    for (int k = 0; k < m->ncl; k++) {
-        x += s->x[3 * m->cl[k]];
-        y += s->x[3 * m->cl[k] + 1];
-    }
-    x /= m->ncl > 0 ? m->ncl : 1;
-    y /= m->ncl > 0 ? m->ncl : 1;
+    double c[3], rr = 0;
+    contact_line_vertex_centroid(m, s->x, c);
+    double x = c[0], y = c[1];
     for (int k = 0; k < m->ncl; k++)
         rr += hypot(s->x[3 * m->cl[k]] - x, s->x[3 * m->cl[k] + 1] - y);
     *r = m->ncl > 0 ? rr / m->ncl : 0;
@@ -212,7 +262,7 @@ static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drif
  * still take the small summary); the first failure is returned. */
 static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, const csv_table *series,
                          double rate_linear, int converged, double wall, const run_loop *lp,
-                         const char *failure, ds_err *err)
+                         double frame_dt, const char *failure, ds_err *err)
 {
     ds_err e = {0};
     int rc = DS_OK, r;
@@ -226,6 +276,9 @@ static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, cons
         KEEP_FIRST(write_sheet_frame(s, p->out_dir, "sheet_final.vtu", &e));
         KEEP_FIRST(scene_write_stress_profile(s, p->out_dir, &e));
     }
+    KEEP_FIRST(write_collection(p->out_dir, "drop", series, frame_dt, lp->frame, s->t, &e));
+    if (s->sheet)
+        KEEP_FIRST(write_collection(p->out_dir, "sheet", series, frame_dt, lp->frame, s->t, &e));
     if (substrate != SUBSTRATE_NONE)
         KEEP_FIRST(scene_write_footprint(s, p->out_dir, &e));
     KEEP_FIRST(csv_table_write(series, p->out_dir, "series.csv", &e));
@@ -342,7 +395,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     ds_err ferr = *err;
     ds_err werr = {0};
     int wrc = write_outputs(p, &s, substrate, series, rate_linear, converged,
-                            lp.wall_before + omp_get_wtime() - wall0, &lp,
+                            lp.wall_before + omp_get_wtime() - wall0, &lp, frame_dt,
                             failed ? ferr.msg : NULL, &werr);
     csv_table_free(series);
     free(w);

@@ -1,12 +1,15 @@
 /* sheet.c -- the elastic sheet: set-up, the protocols' boundary conditions
  * and strain schedule (SPEC section 5), free energy and forces (SPEC section
  * 3), stress, displacement and friction (SPEC sections 4 and 6).  The
- * quasi-static solver is in sheet_relax.c.  See include/sheet.h. */
+ * quasi-static solver (include/sheet_solver.h) is in sheet_relax.c and calls
+ * this module, never the other way round.  See include/sheet.h. */
 #include "sheet.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "vec3.h"
 
 /* ---- set-up ---- */
 
@@ -23,7 +26,6 @@ void sheet_sim_free(sheet_sim *s)
     free(s->scratch);
     skalak_tris_free(&s->sk);
     bending_hinges_free(&s->bh);
-    sheet_relax_work_free(&s->rw);
     memset(s, 0, sizeof *s);
 }
 
@@ -102,7 +104,7 @@ static int alloc_state(sheet_sim *s)
 }
 
 /* The Skalak triangles also serve the tension model: the Newton matrix uses
- * their reference shape data (sheet_relax.c). */
+ * their reference shape data (sheet_hessian.c). */
 static int init_kernels(sheet_sim *s, ds_err *err)
 {
     int rc = skalak_tris_init(&s->sk, s->nv, s->nt, s->m.tri, s->x_ref);
@@ -143,8 +145,6 @@ int sheet_sim_init_mesh(sheet_sim *s, const ds_params *p, mesh *m, ds_err *err)
     }
     if (rc == DS_OK)
         rc = init_kernels(s, err);
-    if (rc == DS_OK)
-        rc = sheet_relax_work_init(s, err);
     if (rc != DS_OK) {
         sheet_sim_free(s);
         return rc;
@@ -298,7 +298,7 @@ static void tension_stress(const sheet_sim *s, const double *x, double *T)
         double e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
         double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                        e1[0] * e2[1] - e1[1] * e2[0]};
-        double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        double len = vnorm(n);
         for (int i = 0; i < 3; i++)
             for (int j = 0; j < 3; j++)
                 T[9 * t + 3 * i + j] = s->tension * ((i == j) - n[i] * n[j] / (len * len));
