@@ -2,7 +2,7 @@
  *
  * Functions that can fail return an int status (DS_OK, DS_EINPUT, DS_ENUMERIC)
  * and fill a caller-owned ds_err with one line naming what and where.  The
- * program maps DS_EINPUT to exit status 2 and DS_ENUMERIC to exit status 3
+ * program maps DS_EINPUT to exit status 2 and DS_ENUMERIC, DS_EIO to exit status 3
  * (SPEC section 7).  Inside OpenMP regions set a flag and report after the
  * region; never return out of a parallel loop.
  */
@@ -12,7 +12,10 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-enum ds_status { DS_OK = 0, DS_EINPUT = 2, DS_ENUMERIC = 3 };
+/* DS_EIO: an output file could not be written during a run (disk full, too
+ * many open files); a run-time failure like DS_ENUMERIC, exit status 3, but
+ * summary.json says "I/O failure" */
+enum ds_status { DS_OK = 0, DS_EINPUT = 2, DS_ENUMERIC = 3, DS_EIO = 4 };
 
 #define DS_ERRLEN 512
 

@@ -52,9 +52,10 @@ double scene_micro_angle_substrate(droplet_sim *s, int own);
  * Recomputes the base normals and contact-line buffers in s. */
 void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out);
 
-/* summary.json into p->out_dir; failure (non-NULL) is recorded as "error". */
+/* summary.json into p->out_dir; failure (non-NULL) is recorded as "status"
+ * ("numerical failure", or "I/O failure" for DS_EIO) and "error". */
 int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_summary *sum,
-                        const char *failure, ds_err *err);
+                        const ds_err *failure, ds_err *err);
 
 /* The metrics a user reads after `make run`, a few lines. */
 void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp);

@@ -50,7 +50,8 @@ typedef struct droplet_sim {
     int n_remesh;         /* redistributions so far */
     int remeshed_last;    /* the last step redistributed */
     int n_retarget;       /* moves of the volume target V0 with the sag so far */
-    int retargeted_last;  /* the last step moved V0 */
+    int retargeted_last;  /* the last step moved V0 ... */
+    double retarget_dV;   /* ... by this much */
     double *nbase;        /* 3nv: unit normal of the wetted base (into the substrate) */
     /* elastic sheet (SUBSTRATE_SHEET): after every droplet step, one
      * backward-Euler step of its friction dynamics (or a static relaxation)

@@ -46,16 +46,20 @@ static void project_volume(droplet_sim *s)
  * 2 pi/3.  The target is moved only in redistribution steps and when the
  * smooth volume has drifted by more than DS_VOLUME_RETARGET_TOL, so that the
  * dynamics steps in between keep descending; re-targeted steps are reported
- * with the redistribution steps. */
+ * with the redistribution steps, less the work of the moved constraint
+ * p0 dV0 (retarget_dV; dF/dV0 = p0 at fixed shape of the multiplier). */
 static void retarget_volume(droplet_sim *s)
 {
     s->retargeted_last = 0;
+    s->retarget_dV = 0;
     if (s->substrate == SUBSTRATE_NONE)
         return;
     double Vexact = 2 * M_PI / 3, Vs = droplet_volume_smooth(&s->drop, s->x);
     if (!isfinite(Vs) || (!s->remeshed_last && fabs(Vs - Vexact) <= DS_VOLUME_RETARGET_TOL * Vexact))
         return;
-    s->V0 = mesh_volume(&s->drop, s->x) + (Vexact - Vs);
+    double V0 = mesh_volume(&s->drop, s->x) + (Vexact - Vs);
+    s->retarget_dV = V0 - s->V0;
+    s->V0 = V0;
     s->retargeted_last = 1;
     s->n_retarget++;
 }

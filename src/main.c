@@ -136,7 +136,7 @@ static int print_info(int command, ds_err *err)
     else
         printf("dropsheet %s\n", DS_VERSION);
     if (fflush(stdout) != 0 || ferror(stdout))
-        return DS_FAIL(err, DS_ENUMERIC, "cannot write to standard output");
+        return DS_FAIL(err, DS_EIO, "cannot write to standard output");
     return DS_OK;
 }
 

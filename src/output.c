@@ -77,10 +77,10 @@ int out_file_open(out_file *f, const char *dir, const char *name, ds_err *err)
      * unusable --out is found before the run by out_prepare_dir) */
     ds_err e = {0};
     if (out_mkdir_p(dir, &e) != DS_OK)
-        return DS_FAIL(err, DS_ENUMERIC, "cannot write '%s': %s", f->final, e.msg);
+        return DS_FAIL(err, DS_EIO, "cannot write '%s': %s", f->final, e.msg);
     f->fp = fopen(f->tmp, "w");
     if (!f->fp)
-        return DS_FAIL(err, DS_ENUMERIC, "cannot create '%s' (as '%s'): %s", f->final, f->tmp,
+        return DS_FAIL(err, DS_EIO, "cannot create '%s' (as '%s'): %s", f->final, f->tmp,
                        strerror(errno));
     return DS_OK;
 }
@@ -133,12 +133,12 @@ int out_file_commit(out_file *f, ds_err *err)
     if (f->failed) {
         int e = f->err_no;
         out_file_abort(f);
-        return DS_FAIL(err, DS_ENUMERIC, "writing '%s' failed: %s", f->final, strerror(e));
+        return DS_FAIL(err, DS_EIO, "writing '%s' failed: %s", f->final, strerror(e));
     }
     if (rename(f->tmp, f->final) != 0) {
         int e = errno;
         out_file_abort(f);
-        return DS_FAIL(err, DS_ENUMERIC, "cannot rename to '%s': %s", f->final, strerror(e));
+        return DS_FAIL(err, DS_EIO, "cannot rename to '%s': %s", f->final, strerror(e));
     }
     f->tmp[0] = '\0';
     return DS_OK;
@@ -157,7 +157,7 @@ int out_prepare_dir(const char *dir, ds_err *err)
     out_file f;
     DS_TRY(out_mkdir_p(dir, err));
     int rc = out_file_open(&f, dir, "probe", err);
-    if (rc == DS_ENUMERIC && err) { /* before the run: the user's --out is unusable */
+    if (rc == DS_EIO && err) { /* before the run: the user's --out is unusable */
         char why[DS_ERRLEN];
         memcpy(why, err->msg, sizeof why);
         return DS_FAIL(err, DS_EINPUT, "output directory '%s' is not writable: %s", dir, why);

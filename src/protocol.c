@@ -262,7 +262,7 @@ static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drif
  * still take the small summary); the first failure is returned. */
 static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, const csv_table *series,
                          double rate_linear, int converged, double wall, const run_loop *lp,
-                         double frame_dt, const char *failure, ds_err *err)
+                         double frame_dt, const ds_err *failure, ds_err *err)
 {
     ds_err e = {0};
     int rc = DS_OK, r;
@@ -292,7 +292,7 @@ static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, cons
     sum.wall_s = wall;
     sum.max_energy_increase = lp->max_de;
     sum.max_energy_increase_remesh = lp->max_de_remesh;
-    KEEP_FIRST(scene_write_summary(p, s, &sum, failure ? failure : rc ? err->msg : NULL, &e));
+    KEEP_FIRST(scene_write_summary(p, s, &sum, failure ? failure : rc ? err : NULL, &e));
 #undef KEEP_FIRST
     if (!p->quiet && !failure && !rc)
         scene_print_metrics(p, &sum, stdout);
@@ -367,9 +367,11 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
                                s.max_shape_speed, vn_rms, v_line, lr, lx, ly};
         rc = csv_table_add_row(series, row, err);
         /* redistribution steps change the discrete area at O(h^2), re-targeted
-         * steps the volume: kept apart */
+         * steps the volume: kept apart, the latter less the work p0 dV0 of
+         * the moved constraint (the minimum energy rises by p0 dV0 at first
+         * order; what is left is the step's own change) */
         int remeshed = s.remeshed_last || s.retargeted_last;
-        double de = s.energy - lp.e_prev;
+        double de = s.energy - lp.e_prev - (s.retargeted_last ? s.pressure * s.retarget_dV : 0);
         if (remeshed && de > lp.max_de_remesh)
             lp.max_de_remesh = de;
         if (!remeshed && de > lp.max_de)
@@ -396,7 +398,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     ds_err werr = {0};
     int wrc = write_outputs(p, &s, substrate, series, rate_linear, converged,
                             lp.wall_before + omp_get_wtime() - wall0, &lp, frame_dt,
-                            failed ? ferr.msg : NULL, &werr);
+                            failed ? &ferr : NULL, &werr);
     csv_table_free(series);
     free(w);
     droplet_sim_free(&s);

@@ -13,7 +13,7 @@
 #define DEG (180.0 / M_PI)
 
 int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_summary *sum,
-                        const char *failure, ds_err *err)
+                        const ds_err *failure, ds_err *err)
 {
     out_json j;
     out_json_begin(&j);
@@ -23,9 +23,11 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     provenance_json(&j);
     out_json_int(&j, "drop_vertices", s->drop.nv);
     out_json_bool(&j, "converged", sum->converged);
-    out_json_str(&j, "status", failure ? "numerical failure" : "ok");
+    out_json_str(&j, "status", !failure                 ? "ok"
+                               : failure->code == DS_EIO ? "I/O failure"
+                                                         : "numerical failure");
     if (failure)
-        out_json_str(&j, "error", failure);
+        out_json_str(&j, "error", failure->msg);
     out_json_int(&j, "steps", sum->steps);
     out_json_num(&j, "t_final", sum->t_final);
     out_json_num(&j, "wall_s", sum->wall_s);

@@ -3,7 +3,7 @@
 # SIGXFSZ ignored so write() returns EFBIG: the same path as a full disk) is a
 # run-time failure: exit status 3, one line naming the file and the reason
 # (strerror), no temporary file left, and the small files still written
-# (summary.json records the failure).  An --out that cannot be used at all is
+# (summary.json records the failure, status "I/O failure").  An --out that cannot be used at all is
 # bad input, found before the run: exit 2.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
@@ -21,7 +21,8 @@ echo "$ok io_failure_mid_run_exits_3: exit $rc, $lines line: $msg"
 left=$(ls -a "$tmp/o" | grep -c '\.tmp')
 st=$(grep -o '"status": *"[^"]*"' "$tmp/o/summary.json" 2>/dev/null)
 grep -q '"error": ".*File too large' "$tmp/o/summary.json" 2>/dev/null && rec=1 || rec=0
-[ "$left" -eq 0 ] && [ $rec -eq 1 ] && ok=PASS || ok=FAIL
+case "$st" in *'"I/O failure"') stok=1 ;; *) stok=0 ;; esac
+[ "$left" -eq 0 ] && [ $rec -eq 1 ] && [ $stok -eq 1 ] && ok=PASS || ok=FAIL
 echo "$ok io_failure_leaves_no_partial_file: $left temporary files, summary.json $st, failure recorded: $rec"
 : > "$tmp/file"
 "$bin" run --protocol rigid --t-end 0.01 --quiet --out "$tmp/file/sub" 2> "$tmp/err2"
