@@ -63,7 +63,7 @@ static void measure(int n, double *A, int *piv, model *md)
     }
     t0 = thread_cpu();
     for (int k = 0; k < md->np - 1; k++)
-        swap_rows_d(A, n, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv);
+        swap_rows_d(A, n, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv, 0);
     md->swaps = thread_cpu() - t0;
     free(W);
     free(T);
