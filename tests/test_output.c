@@ -422,7 +422,7 @@ static void unwritable_dir_fails_cleanly(const char *dir)
     snprintf(sub, sizeof sub, "%s/blocker/run", dir);
     rc = rc == DS_OK ? out_text_write(sub, "summary.json", "{}\n", &err) : -1;
     /* during a run that is a run-time failure (exit 3); before it, out_prepare_dir: 2 */
-    check(rc == DS_ENUMERIC && !exists(sub, "summary.json") && strstr(err.msg, "summary.json") &&
+    check(rc == DS_EIO && !exists(sub, "summary.json") && strstr(err.msg, "summary.json") &&
               strstr(err.msg, "Not a directory"),
           "unwritable_dir_fails_cleanly",
           "rc %d: %s", rc, err.msg);
@@ -435,7 +435,7 @@ static void unwritable_dir_fails_cleanly(const char *dir)
     snprintf(occupied, sizeof occupied, "%s/series.csv", sub);
     rc = out_mkdir_p(occupied, &err);
     int rc2 = out_text_write(sub, "series.csv", "t\n1\n", &err);
-    check(rc == DS_OK && rc2 == DS_ENUMERIC && count_hidden(sub) == 0, "rename_failure_cleans_up",
+    check(rc == DS_OK && rc2 == DS_EIO && count_hidden(sub) == 0, "rename_failure_cleans_up",
           "rc %d, %d temp files left: %s", rc2, count_hidden(sub), err.msg);
 
     snprintf(sub, sizeof sub, "%s/a/b//c/", dir);
@@ -470,7 +470,7 @@ static void full_disk_keeps_previous_file(const char *dir)
     char path[4096];
     snprintf(path, sizeof path, "%s/full.csv", dir);
     char *text = slurp(path);
-    check(set && rc0 == DS_OK && rc == DS_ENUMERIC && text && !strcmp(text, "v\n1\n") &&
+    check(set && rc0 == DS_OK && rc == DS_EIO && text && !strcmp(text, "v\n1\n") &&
               count_hidden(dir) == 0,
           "full_disk_keeps_previous_file", "rc %d, old file %s, %d temp files: %s", rc,
           text && !strcmp(text, "v\n1\n") ? "intact" : "damaged", count_hidden(dir), err.msg);
