@@ -54,10 +54,13 @@ static void retarget_volume(droplet_sim *s)
     s->retarget_dV = 0;
     if (s->substrate == SUBSTRATE_NONE)
         return;
-    double Vexact = 2 * M_PI / 3, Vs = droplet_volume_smooth(&s->drop, s->x);
+    /* droplet_volume_smooth's sum, with X (free scratch until the next
+     * assembly) for its vertex normals instead of an allocation per step */
+    double Vexact = 2 * M_PI / 3, Vp = mesh_volume(&s->drop, s->x);
+    double Vs = Vp + droplet_volume_sag(&s->drop, s->x, s->X);
     if (!isfinite(Vs) || (!s->remeshed_last && fabs(Vs - Vexact) <= DS_VOLUME_RETARGET_TOL * Vexact))
         return;
-    double V0 = mesh_volume(&s->drop, s->x) + (Vexact - Vs);
+    double V0 = Vp + (Vexact - Vs);
     s->retarget_dV = V0 - s->V0;
     s->V0 = V0;
     s->retargeted_last = 1;
