@@ -43,10 +43,20 @@
  * are not tested (they change no shape); the largest vertex normal speed is
  * not either: next to the line above 120 deg the discrete normal is a few
  * degrees off the surface and the tangential current leaks ~4 % of itself
- * into it (0.0067 at 135 deg); it stays in series.csv. */
+ * into it (0.0067 at 135 deg); it stays in series.csv.
+ * Why the test must hold for EQ_HOLD: a flow can pass close to a saddle
+ * and slow down there before leaving it along its unstable direction.  The
+ * fine Neumann lens (T = 2, --mesh fine) met the window test at t = 0.51
+ * (rms normal speed 0.003) while its largest normal speed had already
+ * turned and was growing at ~17 per tau0; a contact-line event followed at
+ * t ~ 0.7 and the run settled at t = 1.10 in a state 7.8e-4 lower in
+ * energy, with theta_u 0.6 deg closer to the exact lens.  Holding the test
+ * for 0.2 tau0 -- two windows, several e-folds of such an escape -- lets it
+ * see the escape; a true equilibrium costs 0.2 tau0 more. */
 #define EQ_SPEED 5e-3
 #define EQ_DENERGY 1e-4
 #define EQ_WINDOW 0.1
+#define EQ_HOLD 0.2
 #define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
 #define FRAME_SPAN 5.0
 
@@ -230,13 +240,12 @@ static void line_geometry(const droplet_sim *s, double *r, double *cx, double *c
     *cy = y;
 }
 
-/* The equilibrium test above, on the series of the run (from t_settled);
+/* The window test above on the series up to row last (from t_settled);
  * neutral_drift: the line's centroid may move (rigid plane). */
-static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drift)
+static int window_at_rest(const csv_table *t, size_t last, double t_settled, int neutral_drift)
 {
-    if (t->nrow < 2)
+    if (last < 1)
         return 0;
-    size_t last = t->nrow - 1;
     double t1 = csv_table_get(t, last, COL_T);
     if (t1 - EQ_WINDOW < t_settled)
         return 0;
@@ -255,6 +264,24 @@ static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drif
                       csv_table_get(t, last, COL_LR + 2) - csv_table_get(t, i, COL_LR + 2));
     return fabs(e1 - e0) < EQ_DENERGY * fabs(e1) * w && rms < EQ_SPEED * w &&
            dr < EQ_SPEED * w && (neutral_drift || dc < EQ_SPEED * w);
+}
+
+/* Equilibrium: the window test has held at every step of the last EQ_HOLD
+ * (and at the step before that span), not just at this one. */
+static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drift)
+{
+    if (t->nrow < 2)
+        return 0;
+    size_t last = t->nrow - 1;
+    double t1 = csv_table_get(t, last, COL_T);
+    for (size_t j = last;; j--) {
+        if (!window_at_rest(t, j, t_settled, neutral_drift))
+            return 0;
+        if (csv_table_get(t, j, COL_T) <= t1 - EQ_HOLD)
+            return 1;
+        if (j == 0)
+            return 0;
+    }
 }
 
 /* The outputs of a run, also of a failed one (they hold its last good
