@@ -54,6 +54,11 @@ lens() { # mesh tol dtol -> prints checks, writes $tmp/err_<mesh>
 lens coarse 0.01 0.5
 if [ -n "${DS_VALIDATE:-}" ]; then
   lens fine 0.003 0.2
+  # the held equilibrium test (docs/model.md section 7, "Why the hold"):
+  # without it the fine lens stopped at t = 0.51 next to a saddle, before
+  # a contact-line event at t ~ 0.7 took it to its resting state (t = 1.15)
+  tf=$(num t_final "$tmp/fine/summary.json")
+  awk -v tf="$tf" 'BEGIN { printf "%s tension_lens_fine_past_saddle: t_final %.3f (the saddle passed at 0.51, the event at ~0.7; want >= 0.8)\n", (tf >= 0.8) ? "PASS" : "FAIL", tf }'
   if [ -f "$tmp/err_coarse" ] && [ -f "$tmp/err_fine" ]; then
     read c1 c3 cu cl c2 cz ct cb < "$tmp/err_coarse"; read f1 f3 fu fl f2 fz ft fb < "$tmp/err_fine"
     awk -v c1=$c1 -v c3=$c3 -v cu=$cu -v cl=$cl -v c2=$c2 -v f1=$f1 -v f3=$f3 -v fu=$fu -v fl=$fl -v f2=$f2 'BEGIN {
