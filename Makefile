@@ -54,7 +54,7 @@ HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 .PHONY: FORCE
 .PHONY: all run test asan bench validate meshes study-figures deps deps-bench clean \
         clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study \
-        convergence
+        convergence lens-band
 .DELETE_ON_ERROR:
 
 BIN      ?= bin/dropsheet
@@ -156,6 +156,11 @@ uniaxial-study: deps
 convergence: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/convergence.sh
+
+# the Neumann lens started from both sides of its contact radius
+lens-band: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/lens_band.sh
 
 rigid-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet

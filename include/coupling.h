@@ -46,11 +46,13 @@ typedef struct sheet_contact {
 
 int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err);
 
-/* Transfer radii in local spacings (docs/model.md section 8): radius across
- * the line and on the disc, line along it (0: disc; radius 0: barycentric).
- * The sheet's local spacing is taken from positions xs (its mesh at rest). */
+/* Transfer radii in local spacings (docs/model.md section 8): radius, the
+ * disc of every base vertex (0: barycentric); across and line, the widths of
+ * the contact-line vertices' ellipse across the line (0: the radius) and
+ * along it (0: the disc).  The sheet's local spacing is taken from
+ * positions xs (its mesh at rest). */
 int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *xs, double radius,
-                            double line, ds_err *err);
+                            double across, double line, ds_err *err);
 void sheet_contact_free(sheet_contact *c);
 
 /* Mean spacing of the sheet (hs) under the droplet's contact line at the

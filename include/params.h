@@ -45,6 +45,9 @@ typedef struct ds_params {
                                in sheet edge lengths (--coupling-line, 0: the disc; not
                                given: 2.5, or the radius if that is longer) */
     int coupling_line_given;
+    double coupling_across; /* width of the contact-line vertices' transfer across the
+                               line, in sheet spacings (--coupling-across; 0: the
+                               radius) */
     /* output and execution */
     char out_dir[256];      /* default results/run */
     int threads;            /* 0 = OpenMP default */

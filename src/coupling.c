@@ -74,7 +74,7 @@ int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err)
 }
 
 int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *xs, double radius,
-                            double line, ds_err *err)
+                            double across, double line, ds_err *err)
 {
     free(c->hs);
     c->hs = calloc((size_t)sheet->nv + 1, sizeof(double));
@@ -93,7 +93,8 @@ int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *x
     for (int v = 0; v < sheet->nv; v++)
         c->hs[v] = cnt[v] ? c->hs[v] / cnt[v] : 0;
     free(cnt);
-    c->rho = c->rho_n = radius;
+    c->rho = radius;
+    c->rho_n = across > 0 ? across : radius;
     c->rho_t = radius > 0 ? line : 0;
     return DS_OK;
 }

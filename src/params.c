@@ -313,6 +313,12 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
                            "0 (the disc of --coupling-radius) or in [1, 6] sheet edge lengths",
                            err);
     }
+    if (strcmp(o, "--coupling-across") == 0) {
+        DS_TRY(parse_double(o, v, &x, err));
+        p->coupling_across = x;
+        return check_range(o, v, x == 0.0 || (x >= 1.0 && x <= 6.0),
+                           "0 (the --coupling-radius) or in [1, 6] sheet spacings", err);
+    }
     if (strcmp(o, "--scheme") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "explicit") == 0) {
             p->explicit_step = strcmp(v, "explicit") == 0;

@@ -37,7 +37,7 @@ int droplet_sim_sheet_init(droplet_sim *s, ds_err *err)
     /* transfer radii in local spacings of the sheet and the droplet
      * (docs/model.md section 8) */
     DS_TRY(sheet_contact_set_radii(&s->contact, &s->sheet->m, s->sheet->x, s->p->coupling_radius,
-                                   s->p->coupling_line, err));
+                                   s->p->coupling_across, s->p->coupling_line, err));
     DS_TRY(sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err));
     s->sheet_h = sheet_spacing_at_line(&s->contact, &s->sheet->m);
     return DS_OK;

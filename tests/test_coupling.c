@@ -61,7 +61,7 @@ static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh, const
     sheet_contact c;
     ds_err err = {0};
     sheet_contact_init(&c, drop, &err);
-    sheet_contact_set_radii(&c, sh, sh->x0, rho_edges, line_edges, &err);
+    sheet_contact_set_radii(&c, sh, sh->x0, rho_edges, 0, line_edges, &err);
 
     /* a tilted plane z = 0.1 x - 0.05 y + 0.02 */
     for (int v = 0; v < nvs; v++)
@@ -183,7 +183,7 @@ static void local_spacing(mesh *drop, mesh *sh, const char *name, int finer)
     sheet_contact c;
     ds_err err = {0};
     sheet_contact_init(&c, drop, &err);
-    sheet_contact_set_radii(&c, sh, sh->x0, 1.25, 2.5, &err);
+    sheet_contact_set_radii(&c, sh, sh->x0, 1.25, 0, 2.5, &err);
     int ok = sheet_contact_locate(&c, drop, drop->x0, sh, sh->x0, &err) == DS_OK;
     double worst = 0;
     for (int k = 0; ok && k < c.nbase; k++) {

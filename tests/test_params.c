@@ -128,6 +128,13 @@ static void good_lines_parse(const char *self)
           "coupling_line_defaults", "rc %d, default %g, with radius 3 %g, disc %g", rc,
           line_default, line_wide, p.coupling_line);
 
+    /* the width across the line: the radius unless given, [1, 6] */
+    rc = parse_line("run --protocol tension", &p, &err);
+    double across_default = p.coupling_across;
+    rc |= parse_line("run --protocol tension --coupling-across 2.5", &p, &err);
+    check(rc == DS_OK && across_default == 0.0 && p.coupling_across == 2.5, "coupling_across_parses",
+          "rc %d, default %g, given %g", rc, across_default, p.coupling_across);
+
     rc = parse_line("--help", &p, &err);
     check(rc == DS_OK && p.command == CMD_HELP, "help_parses", "rc %d", rc);
     rc = parse_line("run --protocol clamped --help", &p, &err);
