@@ -14,7 +14,7 @@ echo "d,theta_eq,exit,converged,steps,t_final,h_l,h_u,h,theta_l,theta_u,theta_ma
 for d in 0.01 0.02 0.045; do
   for th in 60 90 120; do
     dir="$out/${mesh}_d${d}_th${th}"
-    "$bin" run --protocol clamped --thickness $d --theta-eq $th --mesh $mesh --t-end 2 \
+    "$bin" run --protocol clamped --thickness $d --theta-eq $th --mesh $mesh --t-end 5 \
       --threads ${THREADS:-2} --quiet --out "$dir"
     rc=$?
     s="$dir/summary.json"
