@@ -29,7 +29,7 @@ stretch() {
                  next }
     { print }' "$1" > "$3"
 }
-for cfg in ${CONFIGS:-coarse:g2:0 fine:g2:0 fine:g3:0 coarse:g2:2.5 fine:g3:2.5 fine:g4:2.5}; do
+for cfg in ${CONFIGS:-coarse:g2:0 fine:g2:0 fine:g3:0 coarse:g2:2.5 fine:g3:2.5 fine:g4:2.5 coarse:g2:1.75 fine:g3:1.75}; do
   drop=${cfg%%:*}; rest=${cfg#*:}; sheet=${rest%%:*}; across=${rest#*:}
   stretch meshes/drop_$drop.msh 1.07 "$tmp/drop_${drop}_wide.msh"
   for start in 1 1.07; do

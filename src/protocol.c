@@ -49,7 +49,7 @@
  * fine Neumann lens (T = 2, --mesh fine) met the window test at t = 0.51
  * (rms normal speed 0.003) while its largest normal speed had already
  * turned and was growing at ~17 per tau0; a contact-line event followed at
- * t ~ 0.7 and the run settled at t = 1.10 in a state 7.8e-4 lower in
+ * t ~ 0.7 and the run settled at t = 1.15 in a state 7.8e-4 lower in
  * energy, with theta_u 0.6 deg closer to the exact lens.  Holding the test
  * for 0.2 tau0 -- two windows, several e-folds of such an escape -- lets it
  * see the escape; a true equilibrium costs 0.2 tau0 more. */
