@@ -44,11 +44,15 @@ static double height_at(sheet_contact *c, mesh *drop, double *xd, int k, const d
 /* rho_edges: transfer radius; line_edges > 0: contact-line vertices use
  * the ellipse rho_edges across x line_edges along the line (both in local
  * spacings: the sheet's across, the coarser of sheet and droplet along) */
-static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh, const char *sheet_name)
+static void run(double rho_edges, double across, double line_edges, mesh *drop, mesh *sh,
+                const char *sheet_name)
 {
     char tag[80];
     if (rho_edges <= 0)
         snprintf(tag, sizeof tag, "%s barycentric", sheet_name);
+    else if (line_edges > 0 && across > 0)
+        snprintf(tag, sizeof tag, "%s smooth%.3g_across%.3g_line%.3g", sheet_name, rho_edges,
+                 across, line_edges);
     else if (line_edges > 0)
         snprintf(tag, sizeof tag, "%s smooth%.3g_line%.3g", sheet_name, rho_edges, line_edges);
     else
@@ -61,7 +65,7 @@ static void run(double rho_edges, double line_edges, mesh *drop, mesh *sh, const
     sheet_contact c;
     ds_err err = {0};
     sheet_contact_init(&c, drop, &err);
-    sheet_contact_set_radii(&c, sh, sh->x0, rho_edges, 0, line_edges, &err);
+    sheet_contact_set_radii(&c, sh, sh->x0, rho_edges, across, line_edges, &err);
 
     /* a tilted plane z = 0.1 x - 0.05 y + 0.02 */
     for (int v = 0; v < nvs; v++)
@@ -218,10 +222,10 @@ int main(void)
         check(0, "coupling_meshes", "%s", err.msg);
         return test_summary();
     }
-    run(0.0, 0.0, &drop, &sh, "sheet_coarse");
-    run(1.25, 0.0, &drop, &sh, "sheet_coarse");
-    run(2.0, 0.0, &drop, &sh, "sheet_coarse");
-    run(1.25, 2.5, &drop, &sh, "sheet_coarse"); /* the default: elliptic on the contact line */
+    run(0.0, 0, 0.0, &drop, &sh, "sheet_coarse");
+    run(1.25, 0, 0.0, &drop, &sh, "sheet_coarse");
+    run(2.0, 0, 0.0, &drop, &sh, "sheet_coarse");
+    run(1.25, 0, 2.5, &drop, &sh, "sheet_coarse"); /* the default: elliptic on the contact line */
     local_spacing(&drop, &sh, "sheet_coarse", 0);
     mesh_free(&sh);
     /* a sheet graded toward the contact line: radii from the local spacing */
@@ -230,7 +234,8 @@ int main(void)
         mesh_free(&drop);
         return test_summary();
     }
-    run(1.25, 2.5, &drop, &sh, "sheet_g3");
+    run(1.25, 0, 2.5, &drop, &sh, "sheet_g3");
+    run(1.25, 2.5, 2.5, &drop, &sh, "sheet_g3"); /* --coupling-across 2.5 */
     local_spacing(&drop, &sh, "sheet_g3", 1);
     mesh_free(&drop);
     mesh_free(&sh);
