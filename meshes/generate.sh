@@ -25,11 +25,13 @@ mesh sphere.geo 1 msh22 sphere_2.msh
 mesh sphere.geo 2 msh22 sphere_3.msh
 mesh drop.geo 0 msh41 ../tests/data/drop_coarse_v41.msh
 
-# graded GEO HCL OUT: the sheet graded toward the contact line, spacing HCL
-# in the band (sheet_graded.geo); g1 .. g4 halve it from 0.1 to 0.0125
+# graded GEO HCL OUT [LCI]: the sheet graded toward the contact line,
+# spacing HCL in the band (sheet_graded.geo), at most LCI inside it (default
+# the far spacing 0.2); g1 .. g4 halve HCL from 0.1 to 0.0125, g1i .. g4i
+# also cap the sheet under the base at the fine droplet's spacing 0.1
 graded() {
   tmp="$3.tmp.msh"
-  gmsh "$1" -save -setnumber hcl "$2" -format msh22 -o "$tmp" -v 2 >/dev/null
+  gmsh "$1" -save -setnumber hcl "$2" -setnumber lci "${4:-0.2}" -format msh22 -o "$tmp" -v 2 >/dev/null
   mv "$tmp" "$3"
   echo "generate.sh: $3"
 }
@@ -37,3 +39,7 @@ graded sheet_graded.geo 0.1 sheet_g1.msh
 graded sheet_graded.geo 0.05 sheet_g2.msh
 graded sheet_graded.geo 0.025 sheet_g3.msh
 graded sheet_graded.geo 0.0125 sheet_g4.msh
+graded sheet_graded.geo 0.1 sheet_g1i.msh 0.1
+graded sheet_graded.geo 0.05 sheet_g2i.msh 0.1
+graded sheet_graded.geo 0.025 sheet_g3i.msh 0.1
+graded sheet_graded.geo 0.0125 sheet_g4i.msh 0.1

@@ -10,12 +10,17 @@
 // generate.sh writes sheet_g1 .. sheet_g4 with hcl = 0.1, 0.05, 0.025,
 // 0.0125 (the bending length sqrt(kb/T) is ~0.03 at d = 0.02):
 //   gmsh sheet_graded.geo -save -setnumber hcl 0.025 -format msh22 -o sheet_g3.msh
+// and sheet_g1i .. sheet_g4i, the same with the sheet under the whole base
+// no coarser than the fine droplet (lci = 0.1; on g1 .. g4 the centre keeps
+// the far spacing 0.2, docs/model.md section 8, "The sheet under the base"):
+//   gmsh sheet_graded.geo -save -setnumber hcl 0.025 -setnumber lci 0.1 ...
 
 DefineConstant[ hcl = {0.05, Name "Parameters/spacing at the contact line"},
                 r0 = {0.9, Name "Parameters/inner radius of the band"},
                 r1 = {1.25, Name "Parameters/outer radius of the band"},
                 g = {0.3, Name "Parameters/growth of the spacing per unit distance"},
                 lc = {0.2, Name "Parameters/far spacing"},
+                lci = {0.2, Name "Parameters/largest spacing inside the band"},
                 nseg = {20, Name "Parameters/segments per side"} ];
 
 Point(1) = {-2, -2, 0, lc};
@@ -31,10 +36,12 @@ Plane Surface(1) = {1};
 Physical Surface("sheet", 3) = {1};
 Transfinite Curve{1:4} = nseg + 1;
 
-// distance from the annulus: max(r0 - r, r - r1, 0)
+// distance from the annulus: max(r0 - r, r - r1, 0); inside the band (r <
+// r0, under the droplet's base) the spacing is also capped at lci (the last
+// term: lci for r < r0, larger than the others beyond)
 Field[1] = MathEval;
-Field[1].F = Sprintf("min(%g, %g + %g * max(0, max(%g - sqrt(x*x + y*y), sqrt(x*x + y*y) - %g)))",
-                     lc, hcl, g, r0, r1);
+Field[1].F = Sprintf("min(min(%g, %g + %g * max(0, max(%g - sqrt(x*x + y*y), sqrt(x*x + y*y) - %g))), %g + 10 * max(0, sqrt(x*x + y*y) - %g))",
+                     lc, hcl, g, r0, r1, lci, r0);
 Background Field = 1;
 Mesh.CharacteristicLengthFromPoints = 0;
 Mesh.CharacteristicLengthExtendFromBoundary = 0;

@@ -55,26 +55,39 @@ def val(r, k):
 
 with open(out + "/errors.csv", "w") as f:
     w = csv.writer(f)
+    # the lens's h_l error in two parts: the contact line's depression
+    # below the ridge (the exact outer sheet is flat at z = 0, so the
+    # line's height is its error; h_l counts from the line) and the rest,
+    # the base's bottom
     w.writerow(["case", "drop", "sheet", "h_cl", "converged"] +
-               ["err_" + k for k in KEYS] + ["theta_micro", "theta_micro_sheet", "steps", "wall_s"])
+               ["err_" + k for k in KEYS] + ["err_h_l_line", "err_h_l_bottom"] +
+               ["theta_micro", "theta_micro_sheet", "steps", "wall_s"])
     for r in rows:
         ex = EXACT.get(r["case"])
         e = [("%.6g" % err(k, val(r, k), ex[k])) if ex else "" for k in KEYS]
+        if ex:
+            line = val(r, "contact_line_z") / ex["h_l"]
+            e += ["%.6g" % line, "%.6g" % (err("h_l", val(r, "h_l"), ex["h_l"]) - line)]
+        else:
+            e += ["", ""]
         w.writerow([r["case"], r["drop"], r["sheet"], r["h_cl"], r["converged"]] + e +
                    [r["theta_micro"], r["theta_micro_sheet"], r["steps"], r["wall_s"]])
 
+# two families of graded sheets: g1..g4 (the far spacing 0.2 under the
+# base's centre) and g1i..g4i (at most 0.1 under the whole base)
+FAMILIES = {"g": "", "gi": "i"}
 orders, rich = [], []
-for case in sorted({r["case"] for r in rows}):
+for case, fam in [(c, f) for c in sorted({r["case"] for r in rows}) for f in FAMILIES]:
+    G = ["g%d%s" % (n, FAMILIES[fam]) for n in (1, 2, 3, 4)]
     for drop in sorted({r["drop"] for r in rows if r["case"] == case}):
         lv = {r["sheet"]: r for r in rows if r["case"] == case and r["drop"] == drop}
-        if not all(s in lv for s in ("g2", "g3", "g4")):
+        if not all(s in lv for s in G[1:]):
             continue
         ex = EXACT.get(case)
         for k in KEYS + ["theta_micro_sheet"]:
-            v = [val(lv[s], k) for s in ("g1", "g2", "g3", "g4") if s in lv]
-            v3 = [val(lv[s], k) for s in ("g2", "g3", "g4")]
+            v3 = [val(lv[s], k) for s in G[1:]]
             p = order(*v3)
-            row = [case, drop, k] + ["%.7g" % x for x in v3] + ["%.3g" % p]
+            row = [case, fam, drop, k] + ["%.7g" % x for x in v3] + ["%.3g" % p]
             if ex and k in ex:
                 # against the exact value: order of the error itself
                 e3 = [abs(x - ex[k]) for x in v3]
@@ -93,18 +106,18 @@ for case in sorted({r["case"] for r in rows}):
                 est = abs(v3[2] - v3[1]) / (2 ** pp - 1)
                 def rel(x):
                     return (x - finf) if k in ANG else (x - finf) / finf
-                rich.append([drop, k, "%.7g" % finf, "%.3g" % pp, "%.3g" % (est if k in ANG else est / abs(finf))] +
-                            ["%.4g" % rel(val(lv[s], k)) if s in lv else "" for s in ("coarse", "g1", "g2", "g3", "g4")])
+                rich.append([fam, drop, k, "%.7g" % finf, "%.3g" % pp, "%.3g" % (est if k in ANG else est / abs(finf))] +
+                            ["%.4g" % rel(val(lv[s], k)) if s in lv else "" for s in ["coarse"] + G])
 
 with open(out + "/orders.csv", "w") as f:
     w = csv.writer(f)
-    w.writerow(["case", "drop", "metric", "g2", "g3", "g4", "order_differences",
+    w.writerow(["case", "family", "drop", "metric", "level2", "level3", "level4", "order_differences",
                 "order_error_g2_g3", "order_error_g3_g4"])
     w.writerows(orders)
 with open(out + "/richardson.csv", "w") as f:
     w = csv.writer(f)
-    w.writerow(["drop", "metric", "extrapolated", "order_used", "est_error_of_g4",
-                "rel_coarse", "rel_g1", "rel_g2", "rel_g3", "rel_g4"])
+    w.writerow(["family", "drop", "metric", "extrapolated", "order_used", "est_error_of_level4",
+                "rel_coarse", "rel_level1", "rel_level2", "rel_level3", "rel_level4"])
     w.writerows(rich)
 for name in ("errors", "orders", "richardson"):
     print(open(out + "/" + name + ".csv").read())

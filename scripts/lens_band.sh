@@ -11,7 +11,8 @@
 #            --coupling-radius; default below)
 #   THREADS  per run (2)
 # energy: of droplet and sheet together (summary.json "energy").
-# -> results/convergence/band.csv (one row per run; shapes not kept).
+# -> results/convergence/band.csv (one row per run, replacing an earlier row
+# of the same configuration and start; shapes not kept).
 set -u
 bin=${DROPSHEET:-./bin/dropsheet}
 out=results/convergence
@@ -19,7 +20,7 @@ mkdir -p "$out"
 csv="$out/band.csv"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-echo "drop,sheet,across,start_a,exit,converged,steps,t_final,err_h_l,err_h_u,err_contact_radius,err_theta_l,err_theta_u,energy,wall_s" > "$csv"
+[ -f "$csv" ] || echo "drop,sheet,across,start_a,exit,converged,steps,t_final,err_h_l,err_h_u,err_contact_radius,err_theta_l,err_theta_u,energy,wall_s" > "$csv"
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+a-z]*\).*/\1/p" "$2" | head -1; }
 # stretch DROP.msh (gmsh 2.2) to contact radius S: x, y * S, z / S^2
 stretch() {
@@ -29,7 +30,8 @@ stretch() {
                  next }
     { print }' "$1" > "$3"
 }
-for cfg in ${CONFIGS:-coarse:g2:0 fine:g2:0 fine:g3:0 coarse:g2:2.5 fine:g3:2.5 fine:g4:2.5 coarse:g2:1.75 fine:g3:1.75}; do
+for cfg in ${CONFIGS:-coarse:g2:0 fine:g2:0 fine:g3:0 coarse:g2:2.5 fine:g3:2.5 fine:g4:2.5 coarse:g2:1.75 fine:g3:1.75 \
+                   coarse:g4i:2.5 fine:g3i:2.5 fine:g4i:2.5}; do
   drop=${cfg%%:*}; rest=${cfg#*:}; sheet=${rest%%:*}; across=${rest#*:}
   stretch meshes/drop_$drop.msh 1.07 "$tmp/drop_${drop}_wide.msh"
   for start in 1 1.07; do
@@ -42,6 +44,9 @@ for cfg in ${CONFIGS:-coarse:g2:0 fine:g2:0 fine:g3:0 coarse:g2:2.5 fine:g3:2.5 
       --threads ${THREADS:-2} --quiet --out "$dir"
     rc=$?
     s="$dir/summary.json"
+    # one row per (drop, sheet, across, start): replace an earlier one
+    grep -v "^$drop,$sheet,$across,$start," "$csv" > "$csv.tmp"
+    mv "$csv.tmp" "$csv"
     awk -v d=$drop -v sh=$sheet -v ac=$across -v st=$start -v rc=$rc \
         -v c=$(grep -o '"converged": *[a-z]*' "$s" | sed 's/.*: *//') -v steps=$(num steps "$s") \
         -v tf=$(num t_final "$s") -v hl=$(num h_l "$s") -v hu=$(num h_u "$s") \
