@@ -28,6 +28,8 @@ typedef struct sheet_contact {
     /* contact-line vertices: elliptic support, rho_n hs(p) across the line
      * and rho_t max(hs(p), hd) along it (rho_t = 0: the disc like the rest) */
     double rho_t, rho_n;
+    int quad;           /* 1: the disc's basis turns quadratic where the sheet is
+                         * finer than the disc (mls_shape; default), 0: linear */
     double *hs;         /* per sheet vertex: mean xy length of its edges */
     int nhs;            /* sheet vertices in hs */
     double *hd;         /* per base vertex: mean length of its base (or, on

@@ -48,6 +48,9 @@ typedef struct ds_params {
     double coupling_across; /* width of the contact-line vertices' transfer across the
                                line, in sheet spacings (--coupling-across; 0: the
                                radius) */
+    int coupling_linear;    /* 1: the base's transfer keeps the linear MLS basis
+                               everywhere (--coupling-basis linear); 0: quadratic
+                               under the base where the sheet is finer (default) */
     /* output and execution */
     char out_dir[256];      /* default results/run */
     int threads;            /* 0 = OpenMP default */

@@ -96,6 +96,7 @@ int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *x
     c->rho = radius;
     c->rho_n = across > 0 ? across : radius;
     c->rho_t = radius > 0 ? line : 0;
+    c->quad = 1;
     return DS_OK;
 }
 
@@ -254,38 +255,105 @@ static double wendland(double q)
     return om2 * om2 * (4 * q + 1);
 }
 
-/* Moving-least-squares shape functions with a linear basis at xy point p
- * over the n neighbours nb (positions xs): N_k = phi_k b_k . M^-1 e_1 with
- * b_k = (1, A (x_k - p)) and M = sum phi_k b_k b_k^T, phi_k = phi(|A (x_k -
- * p)|).  A (row-major 2x2) scales the plane to the kernel's support: I/rho
- * for a disc of radius rho, rows t/rho_t and n/rho_n for an ellipse.  They
- * reproduce linear fields exactly for any invertible A, and are C2 in p
- * (Wendland C2 weights phi).  Returns 0, or 1 if M is singular (fewer than
- * three non-collinear neighbours in reach). */
+/* Moving-least-squares shape functions at xy point p over the n neighbours
+ * nb (positions xs): N_k = phi_k b_k . M^-1 e_1 with b_k the basis at A (x_k
+ * - p) and M = sum phi_k b_k b_k^T, phi_k = phi(|A (x_k - p)|).  A
+ * (row-major 2x2) scales the plane to the kernel's support: I/rho for a disc
+ * of radius rho, rows t/rho_t and n/rho_n for an ellipse.  The shape
+ * functions are the blend (1 - alpha) N_lin + alpha N_quad of the linear
+ * basis (1, dx, dy) and the quadratic one (1, dx, dy, dx^2, dx dy, dy^2)
+ * (alpha = 0: linear alone).  Both reproduce linear fields exactly for any
+ * invertible A, so does the blend; at alpha = 1 they reproduce quadratics,
+ * and a curved sheet is read without the linear fit's bias kappa rho^2
+ * m2 / 2 (docs/model.md section 8, "The sheet under the base").  C2 in p
+ * for fixed alpha (Wendland C2 weights phi).  Returns 0, or 1 if the
+ * linear M is singular (fewer than three non-collinear neighbours in
+ * reach); a singular quadratic M falls back to the linear basis. */
 static int mls_shape(const double *p, int n, const int *nb, const double *xs, const double A[4],
-                     double *N)
+                     double alpha, double *N)
 {
-    double M[6] = {0}; /* symmetric 3x3: 00 01 02 11 12 22 */
+    double M[6][6] = {{0}};
+    int nb6 = alpha > 0 ? 6 : 3;
     for (int k = 0; k < n; k++) {
         double ex = xs[3 * nb[k]] - p[0], ey = xs[3 * nb[k] + 1] - p[1];
         double dx = A[0] * ex + A[1] * ey, dy = A[2] * ex + A[3] * ey;
         double phi = wendland(sqrt(dx * dx + dy * dy));
-        M[0] += phi, M[1] += phi * dx, M[2] += phi * dy;
-        M[3] += phi * dx * dx, M[4] += phi * dx * dy, M[5] += phi * dy * dy;
+        double b[6] = {1, dx, dy, dx * dx, dx * dy, dy * dy};
+        for (int i = 0; i < nb6; i++)
+            for (int j = i; j < nb6; j++)
+                M[i][j] += phi * b[i] * b[j];
     }
-    /* c = M^-1 e_1: the first column of the inverse, by cofactors */
-    double c0 = M[3] * M[5] - M[4] * M[4], c1 = M[2] * M[4] - M[1] * M[5],
-           c2 = M[1] * M[4] - M[2] * M[3];
-    double det = M[0] * c0 + M[1] * c1 + M[2] * c2;
-    if (!(fabs(det) > 1e-10 * M[0] * M[0] * M[0]))
+    /* linear: c = M3^-1 e_1, the first column of the inverse, by cofactors */
+    double c0 = M[1][1] * M[2][2] - M[1][2] * M[1][2], c1 = M[0][2] * M[1][2] - M[0][1] * M[2][2],
+           c2 = M[0][1] * M[1][2] - M[0][2] * M[1][1];
+    double det = M[0][0] * c0 + M[0][1] * c1 + M[0][2] * c2;
+    if (!(fabs(det) > 1e-10 * M[0][0] * M[0][0] * M[0][0]))
         return 1;
     c0 /= det, c1 /= det, c2 /= det;
+    /* quadratic: c = M6^-1 e_1 by Cholesky (M6 is SPD when its 6 basis
+     * functions are independent on the neighbours) */
+    double q[6] = {0};
+    if (alpha > 0) {
+        double L[6][6] = {{0}};
+        for (int j = 0; j < 6 && alpha > 0; j++) {
+            double d = M[j][j];
+            for (int m = 0; m < j; m++)
+                d -= L[j][m] * L[j][m];
+            if (!(d > 1e-12 * M[0][0])) {
+                alpha = 0; /* degenerate: the linear basis alone */
+                break;
+            }
+            L[j][j] = sqrt(d);
+            for (int i = j + 1; i < 6; i++) {
+                double v = M[j][i];
+                for (int m = 0; m < j; m++)
+                    v -= L[i][m] * L[j][m];
+                L[i][j] = v / L[j][j];
+            }
+        }
+        if (alpha > 0) {
+            double y[6];
+            for (int i = 0; i < 6; i++) { /* L y = e_1 */
+                double v = i == 0 ? 1 : 0;
+                for (int m = 0; m < i; m++)
+                    v -= L[i][m] * y[m];
+                y[i] = v / L[i][i];
+            }
+            for (int i = 5; i >= 0; i--) { /* L^T q = y */
+                double v = y[i];
+                for (int m = i + 1; m < 6; m++)
+                    v -= L[m][i] * q[m];
+                q[i] = v / L[i][i];
+            }
+        }
+    }
     for (int k = 0; k < n; k++) {
         double ex = xs[3 * nb[k]] - p[0], ey = xs[3 * nb[k] + 1] - p[1];
         double dx = A[0] * ex + A[1] * ey, dy = A[2] * ex + A[3] * ey;
-        N[k] = wendland(sqrt(dx * dx + dy * dy)) * (c0 + c1 * dx + c2 * dy);
+        double lin = c0 + c1 * dx + c2 * dy;
+        double quad = alpha > 0 ? q[0] + q[1] * dx + q[2] * dy + q[3] * dx * dx + q[4] * dx * dy +
+                                      q[5] * dy * dy
+                                : 0;
+        N[k] = wendland(sqrt(dx * dx + dy * dy)) * ((1 - alpha) * lin + alpha * quad);
     }
     return 0;
+}
+
+/* Quadratic share alpha of the disc at ratio R = its radius / hs(p): the
+ * quadratic basis (6 coefficients) needs the disc to hold enough sheet
+ * vertices, ~3.6 R^2 on a mesh of equilateral triangles: 8 at R = 1.5, 15
+ * at 2; it gains where the sheet is finer than the disc.  0 up to R =
+ * QUAD_R0, 1 from QUAD_R1, C1 between. */
+#define QUAD_R0 1.5
+#define QUAD_R1 2.0
+static double quad_share(double R)
+{
+    if (R <= QUAD_R0)
+        return 0;
+    if (R >= QUAD_R1)
+        return 1;
+    double t = (R - QUAD_R0) / (QUAD_R1 - QUAD_R0);
+    return t * t * (3 - 2 * t);
 }
 
 /* Kernel matrix A (mls_shape) of base vertex k where the sheet's local
@@ -293,8 +361,11 @@ static int mls_shape(const double *p, int n, const int *nb, const double *xs, co
  * line the ellipse rho_n hsv across the line and rho_t max(hsv, hd_k)
  * along it (direction from its two neighbours; a collapsed line keeps the
  * disc).  The transfer resolves the coarser of the two meshes along the
- * line and the sheet across it. */
-static void kernel_matrix(const sheet_contact *c, int k, const double *xd, double hsv, double A[4])
+ * line and the sheet across it.  Returns the quadratic share of the basis:
+ * quad_share on the disc (under the base, where the sheet is smooth), 0 on
+ * the contact line's ellipse (across the ridge). */
+static double kernel_matrix(const sheet_contact *c, int k, const double *xd, double hsv,
+                            double A[4])
 {
     double hmax = fmax(hsv, c->hd[k]);
     A[0] = A[3] = 1 / (c->rho * hmax);
@@ -307,8 +378,10 @@ static void kernel_matrix(const sheet_contact *c, int k, const double *xd, doubl
             tx /= tl, ty /= tl;
             A[0] = tx / rt, A[1] = ty / rt;
             A[2] = -ty / rn, A[3] = tx / rn;
+            return 0;
         }
     }
+    return c->quad ? quad_share(c->rho * hmax / hsv) : 0;
 }
 
 /* Largest radius of base vertex k's support at sheet spacing hsv. */
@@ -357,19 +430,19 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
             const int *nb = c->sw_vtx + q0;
             double *N = c->sw_w + q0, *G = c->sw_tmp;
             double A[4];
-            kernel_matrix(c, k, xd, hg[0], A);
+            double alpha = kernel_matrix(c, k, xd, hg[0], A);
             double hstep = 1e-5 * c->rho_n * hg[0], pp[2]; /* 1e-5 of the narrowest reach */
-            if (mls_shape(p, n, nb, xs, A, N))
+            if (mls_shape(p, n, nb, xs, A, alpha, N))
                 return 1;
             for (int d = 0; d < 2; d++) {
                 pp[0] = p[0], pp[1] = p[1];
                 pp[d] += hstep;
-                kernel_matrix(c, k, xd, hg[0] + hstep * hg[1 + d], A);
-                if (mls_shape(pp, n, nb, xs, A, G))
+                alpha = kernel_matrix(c, k, xd, hg[0] + hstep * hg[1 + d], A);
+                if (mls_shape(pp, n, nb, xs, A, alpha, G))
                     return 1;
                 pp[d] -= 2 * hstep;
-                kernel_matrix(c, k, xd, hg[0] - hstep * hg[1 + d], A);
-                if (mls_shape(pp, n, nb, xs, A, G + n))
+                alpha = kernel_matrix(c, k, xd, hg[0] - hstep * hg[1 + d], A);
+                if (mls_shape(pp, n, nb, xs, A, alpha, G + n))
                     return 1;
                 for (int q = 0; q < n; q++)
                     c->sw_dw[2 * (q0 + q) + d] = (G[q] - G[n + q]) / (2 * hstep);

@@ -319,6 +319,14 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         return check_range(o, v, x == 0.0 || (x >= 1.0 && x <= 6.0),
                            "0 (the --coupling-radius) or in [1, 6] sheet spacings", err);
     }
+    if (strcmp(o, "--coupling-basis") == 0) {
+        if (strcmp(v, "quadratic") == 0 || strcmp(v, "linear") == 0) {
+            p->coupling_linear = strcmp(v, "linear") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --coupling-basis: unknown basis '%s' (quadratic, linear)", v);
+    }
     if (strcmp(o, "--scheme") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "explicit") == 0) {
             p->explicit_step = strcmp(v, "explicit") == 0;
@@ -380,8 +388,9 @@ static int check_readable(const char *opt, const char *path, ds_err *err)
 
 /* Mesh paths the user did not give: meshes/drop_<coarse|fine>.msh, a
  * sphere for the free drop, and for both levels the sheet graded toward the
- * contact line sheet_g2 (docs/model.md section 8, "Graded sheets": the
- * most accurate per second of wall time).  Their existence is the mesh reader's
+ * contact line and at most 0.1 under the base, sheet_g2i (docs/model.md
+ * section 8, "Graded sheets" and "The sheet under the base": the most
+ * accurate per second of wall time).  Their existence is the mesh reader's
  * check. */
 static void fill_default_meshes(ds_params *p)
 {
@@ -393,7 +402,7 @@ static void fill_default_meshes(ds_params *p)
             snprintf(p->drop_mesh, sizeof p->drop_mesh, "meshes/drop_%s.msh", level);
     }
     if (!p->sheet_mesh[0])
-        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_g2.msh");
+        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_g2i.msh");
 }
 
 static int finish(ds_params *p, int have_protocol, ds_err *err)

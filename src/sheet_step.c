@@ -38,6 +38,7 @@ int droplet_sim_sheet_init(droplet_sim *s, ds_err *err)
      * (docs/model.md section 8) */
     DS_TRY(sheet_contact_set_radii(&s->contact, &s->sheet->m, s->sheet->x, s->p->coupling_radius,
                                    s->p->coupling_across, s->p->coupling_line, err));
+    s->contact.quad = !s->p->coupling_linear;
     DS_TRY(sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err));
     s->sheet_h = sheet_spacing_at_line(&s->contact, &s->sheet->m);
     return DS_OK;

@@ -43,6 +43,7 @@ rejects coupling_radius_too_small run --protocol clamped --coupling-radius 0.5
 rejects coupling_radius_not_a_number run --protocol clamped --coupling-radius wide
 rejects coupling_line_out_of_range run --protocol clamped --coupling-line 0.5
 rejects coupling_across_out_of_range run --protocol tension --coupling-across 7
+rejects unknown_coupling_basis run --protocol clamped --coupling-basis cubic
 rejects coupling_line_shorter_than_radius run --protocol clamped --coupling-radius 2 --coupling-line 1.5
 rejects trailing_garbage run --protocol clamped --thickness 0.02x
 rejects unknown_protocol run --protocol bouncy

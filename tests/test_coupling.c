@@ -1,6 +1,7 @@
 /* test_coupling.c -- the droplet-sheet transfer of src/coupling.c on the
  * coarse meshes: the smooth (moving least squares) weights are a partition of
- * unity (MLS, linear basis), the interpolated surface's normal is the gradient of the
+ * unity (MLS, linear basis, quadratic under the base where the sheet is finer
+ * than the disc), a paraboloid is read exactly there, the interpolated surface's normal is the gradient of the
  * interpolated height (central differences), velocities out through W and
  * forces back through W^T conserve power, and a flat tilted sheet is
  * reproduced exactly (height and normal) by both the barycentric and the
@@ -213,6 +214,56 @@ static void local_spacing(mesh *drop, mesh *sh, const char *name, int finer)
     sheet_contact_free(&c);
 }
 
+/* A paraboloid z = kappa/2 (x^2 + y^2) + 0.1 x on sheet_g3i (the sheet under
+ * the base at 0.1, the coarse droplet's disc 1.25 x 0.196: ratio 2.45, all
+ * quadratic): the interior base vertices read it exactly with the quadratic
+ * basis; the linear one lies kappa rho^2 m2 / 2 above it (m2 = 0.139). */
+static void paraboloid(mesh *drop, mesh *sh)
+{
+    int nvs = sh->nv, nvd = drop->nv;
+    double *xs = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *xd = malloc(sizeof(double) * 3 * (size_t)nvd);
+    memcpy(xs, sh->x0, sizeof(double) * 3 * (size_t)nvs);
+    memcpy(xd, drop->x0, sizeof(double) * 3 * (size_t)nvd);
+    const double kappa = 0.5;
+    for (int v = 0; v < nvs; v++) {
+        double x = xs[3 * v], y = xs[3 * v + 1];
+        xs[3 * v + 2] = 0.5 * kappa * (x * x + y * y) + 0.1 * x;
+    }
+    double err_basis[2] = {0, 0};
+    int ok = 1, ninner = 0;
+    for (int quad = 0; quad < 2; quad++) {
+        sheet_contact c;
+        ds_err err = {0};
+        sheet_contact_init(&c, drop, &err);
+        sheet_contact_set_radii(&c, sh, sh->x0, 1.25, 0, 2.5, &err);
+        c.quad = quad;
+        ok &= sheet_contact_locate(&c, drop, xd, sh, xs, &err) == DS_OK;
+        double *xf = malloc(sizeof(double) * 3 * (size_t)nvd);
+        memcpy(xf, xd, sizeof(double) * 3 * (size_t)nvd);
+        sheet_contact_follow(&c, sh, xs, xs, xf);
+        ninner = 0;
+        for (int k = 0; k < c.nbase; k++) {
+            const double *p = xf + 3 * c.vtx[k];
+            if (c.cl_prev[k] >= 0 || hypot(p[0], p[1]) > 0.75)
+                continue; /* the line's ellipse stays linear; the disc of the
+                           * outer rows reaches the line */
+            double f = 0.5 * kappa * (p[0] * p[0] + p[1] * p[1]) + 0.1 * p[0];
+            err_basis[quad] = fmax(err_basis[quad], fabs(p[2] - f));
+            ninner++;
+        }
+        free(xf);
+        sheet_contact_free(&c);
+    }
+    double bias = 0.5 * kappa * 0.139 * pow(1.25 * 0.196, 2);
+    check(ok && ninner > 0 && err_basis[1] < 1e-12, "coupling_quadratic_reproduced",
+          "sheet_g3i: %d interior base vertices, max |z - paraboloid| = %.2e with the quadratic "
+          "basis, %.2e with the linear one (kappa rho^2 m2 / 2 = %.2e)",
+          ninner, err_basis[1], err_basis[0], bias);
+    free(xs);
+    free(xd);
+}
+
 int main(void)
 {
     mesh drop, sh;
@@ -237,6 +288,13 @@ int main(void)
     run(1.25, 0, 2.5, &drop, &sh, "sheet_g3");
     run(1.25, 2.5, 2.5, &drop, &sh, "sheet_g3"); /* --coupling-across 2.5 */
     local_spacing(&drop, &sh, "sheet_g3", 1);
+    mesh_free(&sh);
+    if (mesh_read_msh("meshes/sheet_g3i.msh", MESH_SHEET, &sh, &err) != DS_OK) {
+        check(0, "coupling_meshes", "%s", err.msg);
+        mesh_free(&drop);
+        return test_summary();
+    }
+    paraboloid(&drop, &sh);
     mesh_free(&drop);
     mesh_free(&sh);
     return test_summary();

@@ -22,6 +22,9 @@ static const expected meshes[] = {
     /* graded toward the contact line (sheet_graded.geo, h_cl 0.1 .. 0.0125) */
     {"meshes/sheet_g1.msh", MESH_SHEET, 916, 1750},      {"meshes/sheet_g2.msh", MESH_SHEET, 2316, 4550},
     {"meshes/sheet_g3.msh", MESH_SHEET, 6810, 13538},    {"meshes/sheet_g4.msh", MESH_SHEET, 22554, 45026},
+    /* the same, at most 0.1 under the whole base (lci = 0.1) */
+    {"meshes/sheet_g1i.msh", MESH_SHEET, 1071, 2060},    {"meshes/sheet_g2i.msh", MESH_SHEET, 2409, 4736},
+    {"meshes/sheet_g3i.msh", MESH_SHEET, 6878, 13674},   {"meshes/sheet_g4i.msh", MESH_SHEET, 22671, 45260},
 };
 
 static int read_or_report(const char *path, int kind, mesh *m)

@@ -98,7 +98,7 @@ static void good_lines_parse(const char *self)
           rc, params_protocol_name(p.protocol), p.theta_eq_deg, p.thickness, p.strain,
           params_lateral_name(p.lateral), p.fine);
     check(strcmp(p.drop_mesh, "meshes/drop_fine.msh") == 0 &&
-              strcmp(p.sheet_mesh, "meshes/sheet_g2.msh") == 0,
+              strcmp(p.sheet_mesh, "meshes/sheet_g2i.msh") == 0,
           "fine_default_meshes", "%s %s", p.drop_mesh, p.sheet_mesh);
 
     rc = parse_line("run --protocol free-drop --mode 4 --amplitude -0.1", &p, &err);
@@ -135,6 +135,13 @@ static void good_lines_parse(const char *self)
     check(rc == DS_OK && across_default == 0.0 && p.coupling_across == 2.5, "coupling_across_parses",
           "rc %d, default %g, given %g", rc, across_default, p.coupling_across);
 
+    /* the base's MLS basis: quadratic unless linear is asked for */
+    rc = parse_line("run --protocol clamped", &p, &err);
+    int linear_default = p.coupling_linear;
+    rc |= parse_line("run --protocol clamped --coupling-basis linear", &p, &err);
+    check(rc == DS_OK && linear_default == 0 && p.coupling_linear == 1, "coupling_basis_parses",
+          "rc %d, default linear %d, given linear %d", rc, linear_default, p.coupling_linear);
+
     rc = parse_line("--help", &p, &err);
     check(rc == DS_OK && p.command == CMD_HELP, "help_parses", "rc %d", rc);
     rc = parse_line("run --protocol clamped --help", &p, &err);
@@ -147,7 +154,7 @@ static void good_lines_parse(const char *self)
     snprintf(line, sizeof line, "run --protocol rigid --drop-mesh %s", self);
     rc = parse_line(line, &p, &err);
     check(rc == DS_OK && strcmp(p.drop_mesh, self) == 0 &&
-              strcmp(p.sheet_mesh, "meshes/sheet_g2.msh") == 0,
+              strcmp(p.sheet_mesh, "meshes/sheet_g2i.msh") == 0,
           "readable_mesh_accepted", "rc %d drop %s (%s)", rc, p.drop_mesh, err.msg);
 }
 
