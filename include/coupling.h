@@ -19,7 +19,8 @@ typedef struct sheet_contact {
     int *cell_start, *cell_tri, *cell_fill; /* grid work, kept between calls */
     int cell_cap;       /* capacity of cell_tri */
     /* smooth transfer (rho > 0): moving least squares with a linear basis
-     * and the Wendland C2 kernel over the sheet vertices, CSR per base
+     * (quadratic under the base where the sheet is finer than the disc,
+     * `quad`) and the Wendland C2 kernel over the sheet vertices, CSR per base
      * vertex: sheet vertex, weight, xy gradient of the weight.  Radii in
      * LOCAL spacings (sheet_contact_set_radii): a base vertex at p uses the
      * disc of radius rho max(hs(p), hd), hs(p) the sheet's spacing

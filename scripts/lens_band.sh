@@ -8,7 +8,8 @@
 # resting states differ, the discrete lens has a band of pinned equilibria,
 # and its width bounds what one run can claim.
 #   CONFIGS  "drop:sheet:across ..." (across 0: the default width, the
-#            --coupling-radius; default below)
+#            --coupling-radius; default below; the configurations on g2, g3
+#            and g4 with the linear basis are in results/convergence/linear/)
 #   THREADS  per run (2)
 # energy: of droplet and sheet together (summary.json "energy").
 # -> results/convergence/band.csv (one row per run, replacing an earlier row
@@ -30,8 +31,7 @@ stretch() {
                  next }
     { print }' "$1" > "$3"
 }
-for cfg in ${CONFIGS:-coarse:g2:0 fine:g2:0 fine:g3:0 coarse:g2:2.5 fine:g3:2.5 fine:g4:2.5 coarse:g2:1.75 fine:g3:1.75 \
-                   coarse:g4i:2.5 fine:g3i:2.5 fine:g4i:2.5}; do
+for cfg in ${CONFIGS:-coarse:g2i:0 fine:g2i:0 fine:g3i:0 fine:g4i:2.5 coarse:g4i:2.5 fine:g3i:2.5}; do
   drop=${cfg%%:*}; rest=${cfg#*:}; sheet=${rest%%:*}; across=${rest#*:}
   stretch meshes/drop_$drop.msh 1.07 "$tmp/drop_${drop}_wide.msh"
   for start in 1 1.07; do

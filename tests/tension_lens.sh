@@ -6,13 +6,13 @@
 # outside flat at the height of its clamped edges, so the contact line at
 # z = 0, the droplet's top at 0.80375 and its bottom at -0.26792.
 # make test: the default coarse meshes (droplet coarse, sheet graded toward
-# the line, sheet_g2), the issue's 1 % / 0.5 deg (issue 11; measured
-# h_l -0.71 %, h_u +0.78 %, a -0.02 %, theta_u +0.42, theta_l -0.24 deg;
-# docs/model.md section 8, "Graded sheets").
-# make validate (DS_VALIDATE): also the fine meshes (fine droplet, sheet_g2)
-# at the issue's 0.3 % / 0.2 deg -- known short: measured h_l -0.71 %, h_u
-# +0.88 %, a -0.24 %, theta_u +0.60 deg (docs/model.md section 8, "What
-# limits the lens at the contact line") -- and the errors must shrink from
+# the line and at most 0.1 under the base, sheet_g2i), the issue's 1 % /
+# 0.5 deg (issue 11; measured with the quadratic basis under the base:
+# h_l +0.18 %, h_u +0.22 %, a -0.01 %, theta_u +0.13, theta_l -0.00 deg;
+# docs/model.md section 8, "The quadratic basis under the base").
+# make validate (DS_VALIDATE): also the fine meshes (fine droplet, sheet_g2i)
+# at the issue's 0.3 % / 0.2 deg -- known short (docs/model.md section 8,
+# "What limits the lens at the contact line") -- and the errors must shrink from
 # coarse to fine:
 #  - tension_lens_geometry_converges: the droplet's absolute geometry, the
 #    heights of its contact line, top and bottom and its contact radius;
