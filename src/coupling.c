@@ -362,8 +362,8 @@ static double quad_share(double R)
  * along it (direction from its two neighbours; a collapsed line keeps the
  * disc).  The transfer resolves the coarser of the two meshes along the
  * line and the sheet across it.  Returns the quadratic share of the basis:
- * quad_share on the disc (under the base, where the sheet is smooth), 0 on
- * the contact line's ellipse (across the ridge). */
+ * quad_share on the disc of an interior base vertex (under the base, where
+ * the sheet is smooth), 0 on the contact line (across the ridge). */
 static double kernel_matrix(const sheet_contact *c, int k, const double *xd, double hsv,
                             double A[4])
 {
@@ -381,7 +381,8 @@ static double kernel_matrix(const sheet_contact *c, int k, const double *xd, dou
             return 0;
         }
     }
-    return c->quad ? quad_share(c->rho * hmax / hsv) : 0;
+    /* the contact line keeps the linear basis even on its disc (--coupling-line 0) */
+    return c->quad && c->cl_prev[k] < 0 ? quad_share(c->rho * hmax / hsv) : 0;
 }
 
 /* Largest radius of base vertex k's support at sheet spacing hsv. */
