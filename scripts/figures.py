@@ -333,7 +333,7 @@ def fig5(rset):
     ax.plot([20, 160], [20, 160], "k--", lw=1, label=r"$\theta_{micro} = \theta_{eq}$")
     ax.set_xlabel(r"$\theta_{eq}$ (deg)"); ax.set_ylabel(r"$\theta_{micro}$ (deg)")
     ax.set_xlim(20, 160); ax.set_ylim(20, 160); ax.grid(alpha=0.3)
-    hollow_legend(ax, runs, loc="upper left", fontsize=8)
+    hollow_legend(ax, runs, loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=8)
     ax.set_title(r"Microscopic contact angle, clamped, $d = 0.02R_0$ (%s meshes)" % ("coarse" if rset == "coarse" else "fine"), fontsize=10)
     save(fig, "fig5_theta_micro", rset)
 
