@@ -313,8 +313,10 @@ def fig4(rset):
               r"(c) opening angles $\theta_l$, $\theta_u$ (deg)", r"(d) $\theta = \theta_l + \theta_u$ (deg; dotted: $\theta_{eq}$)"]
     for ax, lab in zip(axs.flat, labels):
         ax.set_xlabel(r"$d/R_0$"); ax.set_title(lab, fontsize=10); ax.grid(alpha=0.3)
-    for ax in axs.flat:
-        hollow_legend(ax, runs, fontsize=7, ncol=2)
+    for ax in axs.flat:  # headroom above the data for the legend
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.45 * (hi - lo))
+        hollow_legend(ax, runs, fontsize=7, ncol=2, loc="upper center")
     fig.suptitle("Clamped sheet: morphological metrics against thickness (%s meshes)" % ("coarse" if rset == "coarse" else "fine"))
     fig.tight_layout()
     save(fig, "fig4_metrics", rset)
