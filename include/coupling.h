@@ -6,6 +6,7 @@
 #ifndef DS_COUPLING_H
 #define DS_COUPLING_H
 
+#include "coupling_ring.h"
 #include "mesh.h"
 
 typedef struct sheet_contact {
@@ -45,6 +46,13 @@ typedef struct sheet_contact {
     int vg;             /* vertex grid vg x vg of cell size >= rho */
     double vx0, vy0, vh;
     int *vcell_start, *vcell_v, *vcell_fill, vcell_cap, vnv;
+    /* --contact-transfer ring (coupling_ring.h): the contact-line vertices
+     * sit on the sheet's ring (their hat functions along the line over the
+     * ring vertices), the rest of the base reads the sheet inside the ring only */
+    int use_ring;
+    sheet_ring ring;
+    int *ring_j;        /* per base vertex: 1 if it sits on the ring, else -1 */
+    double *ring_n;     /* 3 n: the ring's bisector normals (work) */
 } sheet_contact;
 
 int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err);
@@ -57,6 +65,10 @@ int sheet_contact_init(sheet_contact *c, const mesh *drop, ds_err *err);
 int sheet_contact_set_radii(sheet_contact *c, const mesh *sheet, const double *xs, double radius,
                             double across, double line, ds_err *err);
 void sheet_contact_free(sheet_contact *c);
+
+/* Switch to the ring transfer (--contact-transfer ring) on a sheet mesh
+ * that holds the ring; DS_EINPUT (one line) if it has none. */
+int sheet_contact_use_ring(sheet_contact *c, const mesh *sheet, ds_err *err);
 
 /* Mean spacing of the sheet (hs) under the droplet's contact line at the
  * last locate: the sheet's resolution where the ridge is. */

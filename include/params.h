@@ -51,6 +51,11 @@ typedef struct ds_params {
     int coupling_linear;    /* 1: the base's transfer keeps the linear MLS basis
                                everywhere (--coupling-basis linear); 0: quadratic
                                under the base where the sheet is finer (default) */
+    int contact_ring;       /* 1: --contact-transfer ring, the sheet's ring of edges
+                               follows the contact line (coupling_ring.h; tension
+                               protocol only, its default); 0: smooth (the MLS
+                               transfer; the default of the Skalak protocols);
+                               -1 until the parser's finish() decides */
     /* output and execution */
     char out_dir[256];      /* default results/run */
     int threads;            /* 0 = OpenMP default */

@@ -85,6 +85,12 @@ int sheet_sim_init_mesh(sheet_sim *s, const ds_params *p, mesh *m, ds_err *err);
 
 void sheet_sim_free(sheet_sim *s);
 
+/* The reference positions x_ref were moved in the plane (the ring of
+ * --contact-transfer ring, tension model only): rebuild what depends on
+ * them (the triangles' reference shapes, the vertices' friction).
+ * DS_ENUMERIC if a moved triangle degenerated. */
+int sheet_reference_moved(sheet_sim *s, ds_err *err);
+
 /* ---- protocols (SPEC section 5) ---- */
 
 /* Strain of the stretching protocols at time t: 0 for t < t_relax, then

@@ -15,4 +15,9 @@ int droplet_sim_sheet_init(droplet_sim *s, ds_err *err);
  * (backward Euler with sub-steps, or static), put the base back on it. */
 int droplet_sim_sheet_step(droplet_sim *s, ds_err *err);
 
+/* --contact-transfer ring: the sheet's ring onto the droplet's contact
+ * line, the band with it (also after a resume: the ring is a function of
+ * the droplet's line). */
+int sheet_ring_move(droplet_sim *s, ds_err *err);
+
 #endif

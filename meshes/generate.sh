@@ -25,13 +25,14 @@ mesh sphere.geo 1 msh22 sphere_2.msh
 mesh sphere.geo 2 msh22 sphere_3.msh
 mesh drop.geo 0 msh41 ../tests/data/drop_coarse_v41.msh
 
-# graded GEO HCL OUT [LCI]: the sheet graded toward the contact line,
+# graded GEO HCL OUT [LCI [RING]]: the sheet graded toward the contact line,
 # spacing HCL in the band (sheet_graded.geo), at most LCI inside it (default
 # the far spacing 0.2); g1 .. g4 halve HCL from 0.1 to 0.0125, g1i .. g4i
 # also cap the sheet under the base at the fine droplet's spacing 0.1
 graded() {
   tmp="$3.tmp.msh"
-  gmsh "$1" -save -setnumber hcl "$2" -setnumber lci "${4:-0.2}" -format msh22 -o "$tmp" -v 2 >/dev/null
+  gmsh "$1" -save -setnumber hcl "$2" -setnumber lci "${4:-0.2}" -setnumber ring "${5:-0}" \
+    -format msh22 -o "$tmp" -v 2 >/dev/null
   mv "$tmp" "$3"
   echo "generate.sh: $3"
 }
@@ -43,3 +44,16 @@ graded sheet_graded.geo 0.1 sheet_g1i.msh 0.1
 graded sheet_graded.geo 0.05 sheet_g2i.msh 0.1
 graded sheet_graded.geo 0.025 sheet_g3i.msh 0.1
 graded sheet_graded.geo 0.0125 sheet_g4i.msh 0.1
+# r1 .. r4: g1i .. g4i with a chain of edges on the circle r = 1 (the
+# droplet's initial contact line), for --contact-transfer ring
+graded sheet_graded.geo 0.1 sheet_r1.msh 0.1 1
+graded sheet_graded.geo 0.05 sheet_r2.msh 0.1 1
+graded sheet_graded.geo 0.025 sheet_r3.msh 0.1 1
+graded sheet_graded.geo 0.0125 sheet_r4.msh 0.1 1
+# r1f .. r4f: the same at most 0.05 under the base (half the fine droplet's
+# spacing, so that its base's transfer is quadratic); r2f is the fine
+# droplet's default sheet for the ring
+graded sheet_graded.geo 0.1 sheet_r1f.msh 0.05 1
+graded sheet_graded.geo 0.05 sheet_r2f.msh 0.05 1
+graded sheet_graded.geo 0.025 sheet_r3f.msh 0.05 1
+graded sheet_graded.geo 0.0125 sheet_r4f.msh 0.05 1

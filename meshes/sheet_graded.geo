@@ -14,6 +14,9 @@
 // no coarser than the fine droplet (lci = 0.1; on g1 .. g4 the centre keeps
 // the far spacing 0.2, docs/model.md section 8, "The sheet under the base"):
 //   gmsh sheet_graded.geo -save -setnumber hcl 0.025 -setnumber lci 0.1 ...
+// and sheet_r1 .. sheet_r4, g1i .. g4i with the ring at r = 1 embedded,
+// and sheet_r1f .. sheet_r4f, the same with lci = 0.05:
+//   ... -setnumber lci 0.1 -setnumber ring 1 ...
 
 DefineConstant[ hcl = {0.05, Name "Parameters/spacing at the contact line"},
                 r0 = {0.9, Name "Parameters/inner radius of the band"},
@@ -21,7 +24,8 @@ DefineConstant[ hcl = {0.05, Name "Parameters/spacing at the contact line"},
                 g = {0.3, Name "Parameters/growth of the spacing per unit distance"},
                 lc = {0.2, Name "Parameters/far spacing"},
                 lci = {0.2, Name "Parameters/largest spacing inside the band"},
-                nseg = {20, Name "Parameters/segments per side"} ];
+                nseg = {20, Name "Parameters/segments per side"},
+                ring = {0, Name "Parameters/radius of the embedded ring (0: none)"} ];
 
 Point(1) = {-2, -2, 0, lc};
 Point(2) = {2, -2, 0, lc};
@@ -35,6 +39,24 @@ Curve Loop(1) = {1, 2, 3, 4};
 Plane Surface(1) = {1};
 Physical Surface("sheet", 3) = {1};
 Transfinite Curve{1:4} = nseg + 1;
+
+// ring > 0: a circle of radius ring embedded in the sheet, so that a chain
+// of sheet edges lies on it.  --contact-transfer ring moves that chain onto
+// the droplet's contact line, where the sheet's kink is (docs/model.md
+// section 8, "A sheet that carries the kink").  Its vertices come at the
+// band's spacing hcl.
+If (ring > 0)
+  Point(10) = {0, 0, 0, hcl};
+  Point(11) = {ring, 0, 0, hcl};
+  Point(12) = {0, ring, 0, hcl};
+  Point(13) = {-ring, 0, 0, hcl};
+  Point(14) = {0, -ring, 0, hcl};
+  Circle(5) = {11, 10, 12};
+  Circle(6) = {12, 10, 13};
+  Circle(7) = {13, 10, 14};
+  Circle(8) = {14, 10, 11};
+  Curve{5:8} In Surface{1};
+EndIf
 
 // distance from the annulus: max(r0 - r, r - r1, 0); inside the band (r <
 // r0, under the droplet's base) the spacing is also capped at lci (the last

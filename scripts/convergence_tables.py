@@ -73,12 +73,13 @@ with open(out + "/errors.csv", "w") as f:
         w.writerow([r["case"], r["drop"], r["sheet"], r["h_cl"], r["converged"]] + e +
                    [r["theta_micro"], r["theta_micro_sheet"], r["steps"], r["wall_s"]])
 
-# two families of graded sheets: g1..g4 (the far spacing 0.2 under the
-# base's centre) and g1i..g4i (at most 0.1 under the whole base)
-FAMILIES = {"g": "", "gi": "i"}
+# three families of graded sheets: g1..g4 (the far spacing 0.2 under the
+# base's centre), g1i..g4i (at most 0.1 under the whole base) and r1..r4
+# (g1i..g4i with the ring, --contact-transfer ring; lens cases only)
+FAMILIES = {"g": "g%d", "gi": "g%di", "r": "r%d"}
 orders, rich = [], []
 for case, fam in [(c, f) for c in sorted({r["case"] for r in rows}) for f in FAMILIES]:
-    G = ["g%d%s" % (n, FAMILIES[fam]) for n in (1, 2, 3, 4)]
+    G = [FAMILIES[fam] % n for n in (1, 2, 3, 4)]
     for drop in sorted({r["drop"] for r in rows if r["case"] == case}):
         lv = {r["sheet"]: r for r in rows if r["case"] == case and r["drop"] == drop}
         if not all(s in lv for s in G[1:]):

@@ -8,7 +8,8 @@
 # resting states differ, the discrete lens has a band of pinned equilibria,
 # and its width bounds what one run can claim.
 #   CONFIGS  "drop:sheet:across ..." (across 0: the default width, the
-#            --coupling-radius; default below; the configurations on g2, g3
+#            --coupling-radius; sheets r*: --contact-transfer ring, across
+#            unused; default below; the configurations on g2, g3
 #            and g4 with the linear basis are in results/convergence/linear/)
 #   THREADS  per run (2)
 # energy: of droplet and sheet together (summary.json "energy").
@@ -39,8 +40,10 @@ for cfg in ${CONFIGS:-coarse:g2i:0 fine:g2i:0 fine:g3i:0 fine:g4i:2.5}; do
     [ "$start" = 1 ] || mesh="$tmp/drop_${drop}_wide.msh"
     dir="$tmp/run"
     rm -rf "$dir"
-    "$bin" run --protocol tension --tension 2 --theta-eq 90 --drop-mesh "$mesh" \
-      --sheet-mesh meshes/sheet_$sheet.msh --coupling-across "$across" --t-end 3 \
+    # sheets r*: the ring transfer (the lens's default; across unused)
+    case $sheet in r*) xfer="--contact-transfer ring" ;; *) xfer="--contact-transfer smooth --coupling-across $across" ;; esac
+    "$bin" run --protocol tension --tension 2 --theta-eq 90 $xfer --drop-mesh "$mesh" \
+      --sheet-mesh meshes/sheet_$sheet.msh --t-end 3 \
       --threads ${THREADS:-2} --quiet --out "$dir"
     rc=$?
     s="$dir/summary.json"

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "provenance.h"
+#include "sheet_step.h"
 
 #define CK_FORMAT "dropsheet-checkpoint 1"
 
@@ -522,6 +523,11 @@ int checkpoint_read(const ds_params *p, droplet_sim *s, csv_table *series, run_l
     size_t n3 = 3 * (size_t)s->drop.nv;
     ck_diag d;
     int bad = io_state(&r, s, &d, series, loop) != 0;
+    if (!bad && s->sheet && s->contact.use_ring) {
+        /* the ring's reference positions follow the restored line */
+        ds_err e = {0};
+        bad = sheet_ring_move(s, &e) != DS_OK;
+    }
     if (!bad) {
         /* one solve at the restored state sizes the enhanced system; then its
          * kept factors, the velocities and the diagnostics are put back */

@@ -122,7 +122,23 @@ void sheet_contact_free(sheet_contact *c)
     free(c->hd);
     free(c->reach);
     free(c->hsg);
+    free(c->ring_j);
+    free(c->ring_n);
+    sheet_ring_free(&c->ring);
     memset(c, 0, sizeof *c);
+}
+
+int sheet_contact_use_ring(sheet_contact *c, const mesh *sheet, ds_err *err)
+{
+    DS_TRY(sheet_ring_init(&c->ring, sheet, err));
+    c->ring_j = malloc(sizeof(int) * (size_t)(c->nbase + 1));
+    c->ring_n = malloc(3 * sizeof(double) * (size_t)c->ring.n);
+    if (!c->ring_j || !c->ring_n)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    for (int k = 0; k < c->nbase; k++)
+        c->ring_j[k] = -1;
+    c->use_ring = 1;
+    return DS_OK;
 }
 
 static void xy_bounds(const mesh *sh, const double *xs, double *xmin, double *xmax, double *ymin,
@@ -197,7 +213,11 @@ static int build_grid(sheet_contact *c, const mesh *sh, const double *xs)
     return 0;
 }
 
-/* Bucket the sheet vertices by xy in cells of size >= rho. */
+/* growth of a disc that the ring cuts (smooth_weights) */
+#define RING_GROW 1.5
+
+/* Bucket the sheet vertices by xy in cells of size >= rho (the largest
+ * reach, grown twice by RING_GROW with the ring). */
 static int build_vertex_grid(sheet_contact *c, const mesh *sh, const double *xs)
 {
     double xmin, xmax, ymin, ymax;
@@ -205,6 +225,8 @@ static int build_vertex_grid(sheet_contact *c, const mesh *sh, const double *xs)
     double span = fmax(xmax - xmin, ymax - ymin), rmax = 0;
     for (int k = 0; k < c->nbase; k++)
         rmax = fmax(rmax, c->reach[k]);
+    if (c->use_ring)
+        rmax *= RING_GROW * RING_GROW;
     int g = (int)(span / rmax);
     g = g < 1 ? 1 : (g > 512 ? 512 : g);
     if (g * g > c->vcell_cap) {
@@ -392,6 +414,87 @@ static double kernel_reach(const sheet_contact *c, int k, double hsv)
     return f * fmax(hsv, c->hd[k]);
 }
 
+/* Ring transfer of contact-line vertex k (--contact-transfer ring): its
+ * height is the mean of the ring's heights under its own hat function N_k
+ * along the droplet's line (angles about the origin), W_kj = N_k(phi_j)
+ * l_j / sum, l_j the ring vertex's angular share; its force goes back
+ * through the same weights.  The load of one droplet vertex is so spread
+ * over the ring vertices between its two line neighbours, as the
+ * droplet's own piecewise-linear line load is, instead of raising a tent
+ * at one ring vertex.  The weights are corrected to reproduce fields
+ * linear in the angle (a one-dimensional moving least squares with weight
+ * N_k l_j), so that an unevenly spaced line does not shift the point it
+ * reads by (d2 - d1) / 3 along itself.  A ring coarser than the line (no ring vertex
+ * strictly between the neighbours) falls back to the two ring vertices
+ * around the droplet vertex.  Writes the ring vertices and weights if vtx
+ * is non-NULL; returns their count. */
+static double ang_from(double a, double from)
+{
+    double d = fmod(a - from, 2 * M_PI);
+    return d < 0 ? d + 2 * M_PI : d;
+}
+#define RING_WMAX 256 /* ring vertices under one droplet vertex's hat */
+static int ring_weights(const sheet_contact *c, int k, const double *xd, int *vtx, double *w)
+{
+    double dphi[RING_WMAX];
+    const sheet_ring *r = &c->ring;
+    const double *p = xd + 3 * c->vtx[k], *a = xd + 3 * c->cl_prev[k], *b = xd + 3 * c->cl_next[k];
+    double pa = atan2(a[1], a[0]), pk = atan2(p[1], p[0]), pb = atan2(b[1], b[0]);
+    double dk = ang_from(pk, pa), db = ang_from(pb, pa); /* 0 < dk < db going round */
+    int j0, n = 0;
+    double s0, sum = 0;
+    sheet_ring_at(r, pa, &j0, &s0);
+    for (int q = 1; q <= r->n; q++) {
+        int j = (j0 + q) % r->n;
+        double d = ang_from(r->phi[j], pa);
+        if (d >= db || (q > 1 && d == 0))
+            break;
+        if (d <= 0)
+            continue;
+        double N = d <= dk ? d / dk : (db - d) / (db - dk);
+        double l = 0.5 * ang_from(r->phi[(j + 1) % r->n], r->phi[(j + r->n - 1) % r->n]);
+        if (vtx) {
+            vtx[n] = r->v[j];
+            w[n] = N * l;
+            dphi[n < RING_WMAX ? n : RING_WMAX - 1] = d - dk;
+        }
+        n++;
+    }
+    if (n < 2) {
+        int j;
+        double sr;
+        sheet_ring_at(r, pk, &j, &sr);
+        if (vtx) {
+            vtx[0] = r->v[j], vtx[1] = r->v[(j + 1) % r->n];
+            w[0] = 1 - sr, w[1] = sr;
+        }
+        return 2;
+    }
+    if (!vtx)
+        return n;
+    if (n > RING_WMAX)
+        return -1;
+    /* linear in the angle: w_j (m2 - m1 d_j) / (m0 m2 - m1^2) with the
+     * moments m_i = sum w_j d_j^i, d_j = phi_j - psi_k */
+    double m0 = 0, m1 = 0, m2 = 0;
+    for (int q = 0; q < n; q++) {
+        m0 += w[q];
+        m1 += w[q] * dphi[q];
+        m2 += w[q] * dphi[q] * dphi[q];
+    }
+    double det = m0 * m2 - m1 * m1;
+    if (n == 2 || !(det > 1e-12 * m0 * m2)) {
+        for (int q = 0; q < n; q++)
+            sum += w[q];
+        for (int q = 0; q < n; q++)
+            w[q] /= sum; /* the constant fit alone */
+        return n;
+    }
+    for (int q = 0; q < n; q++)
+        w[q] *= (m2 - m1 * dphi[q]) / det;
+    return n;
+}
+
 /* Smooth transfer weights of every base vertex: the MLS shape functions
  * of the sheet vertices in its support, and their xy gradients (central
  * differences of the shape functions, step 1e-5 of the narrowest radius: ~1e-9
@@ -405,9 +508,32 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
         for (int k = 0; k < c->nbase; k++) {
             const double *p = xd + 3 * c->vtx[k];
             const double *hg = c->hsg + 3 * k;
-            double reach = c->reach[k];
-            int ci = (int)floor((p[0] - c->vx0) / c->vh), cj = (int)floor((p[1] - c->vy0) / c->vh);
             int q0 = nnz;
+            if (c->use_ring && c->cl_prev[k] >= 0) {
+                int nr = ring_weights(c, k, xd, pass ? c->sw_vtx + q0 : NULL,
+                                      pass ? c->sw_w + q0 : NULL);
+                if (nr < 0)
+                    return 1;
+                nnz += nr;
+                if (pass) {
+                    c->ring_j[k] = 1;
+                    c->sw_start[k] = q0;
+                    c->sw_start[k + 1] = nnz;
+                    for (int q = 2 * q0; q < 2 * nnz; q++)
+                        c->sw_dw[q] = 0;
+                }
+                continue;
+            }
+            /* ring: the rest of the base reads the sheet inside the ring; a
+             * disc that the ring cuts may hold too few vertices, then it
+             * grows by RING_GROW up to twice (the vertex grid is built for
+             * that reach) */
+            int ntry = c->use_ring ? 3 : 1, singular = 1;
+            for (int tr = 0; tr < ntry && singular; tr++) {
+            double scale = tr == 0 ? 1 : (tr == 1 ? RING_GROW : RING_GROW * RING_GROW);
+            double reach = c->reach[k] * scale;
+            int ci = (int)floor((p[0] - c->vx0) / c->vh), cj = (int)floor((p[1] - c->vy0) / c->vh);
+            nnz = q0;
             for (int j = cj - 1; j <= cj + 1; j++)
                 for (int i = ci - 1; i <= ci + 1; i++) {
                     if (i < 0 || j < 0 || i >= c->vg || j >= c->vg)
@@ -418,13 +544,17 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
                         double dx = p[0] - xs[3 * v], dy = p[1] - xs[3 * v + 1];
                         if (dx * dx + dy * dy >= reach * reach)
                             continue;
+                        if (c->use_ring && c->ring.side[v] > 0)
+                            continue;
                         if (pass)
                             c->sw_vtx[nnz] = v;
                         nnz++;
                     }
                 }
-            if (!pass)
+            if (!pass) {
+                singular = tr + 1 < ntry; /* count the widest disc */
                 continue;
+            }
             c->sw_start[k] = q0;
             c->sw_start[k + 1] = nnz;
             int n = nnz - q0;
@@ -433,20 +563,31 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
             double A[4];
             double alpha = kernel_matrix(c, k, xd, hg[0], A);
             double hstep = 1e-5 * c->rho_n * hg[0], pp[2]; /* 1e-5 of the narrowest reach */
-            if (mls_shape(p, n, nb, xs, A, alpha, N))
+            for (int q = 0; q < 4; q++)
+                A[q] /= scale;
+            if (mls_shape(p, n, nb, xs, A, alpha, N)) {
+                if (tr + 1 < ntry)
+                    continue;
                 return 1;
+            }
+            singular = 0;
             for (int d = 0; d < 2; d++) {
                 pp[0] = p[0], pp[1] = p[1];
                 pp[d] += hstep;
                 alpha = kernel_matrix(c, k, xd, hg[0] + hstep * hg[1 + d], A);
+                for (int q = 0; q < 4; q++)
+                    A[q] /= scale;
                 if (mls_shape(pp, n, nb, xs, A, alpha, G))
                     return 1;
                 pp[d] -= 2 * hstep;
                 alpha = kernel_matrix(c, k, xd, hg[0] - hstep * hg[1 + d], A);
+                for (int q = 0; q < 4; q++)
+                    A[q] /= scale;
                 if (mls_shape(pp, n, nb, xs, A, alpha, G + n))
                     return 1;
                 for (int q = 0; q < n; q++)
                     c->sw_dw[2 * (q0 + q) + d] = (G[q] - G[n + q]) / (2 * hstep);
+            }
             }
         }
         if (!pass && nnz > c->sw_cap) {
@@ -606,9 +747,20 @@ void sheet_contact_transfer(const sheet_contact *c, const mesh *sheet, const dou
 void sheet_contact_normals(const sheet_contact *c, const mesh *sheet, const double *xs,
                            double *n)
 {
+    if (c->use_ring)
+        sheet_ring_normals(&c->ring, sheet, xs, c->ring_n);
     for (int k = 0; k < c->nbase; k++) {
         double N[3];
-        if (c->rho > 0) {
+        if (c->use_ring && c->ring_j[k] >= 0) {
+            /* on the ring: the bisector of the sheet's two slopes, averaged
+             * with the transfer weights */
+            N[0] = N[1] = N[2] = 0;
+            for (int q = c->sw_start[k]; q < c->sw_start[k + 1]; q++) {
+                const double *a = c->ring_n + 3 * c->ring.idx[c->sw_vtx[q]];
+                for (int d = 0; d < 3; d++)
+                    N[d] += c->sw_w[q] * a[d];
+            }
+        } else if (c->rho > 0) {
             /* grad of z = sum w_k z_k: normal (dz/dx, dz/dy, -1) */
             double gx = 0, gy = 0;
             for (int q = c->sw_start[k]; q < c->sw_start[k + 1]; q++) {

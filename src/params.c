@@ -31,6 +31,7 @@ void params_defaults(ds_params *p)
     p->tension = 2.0;
     p->coupling_radius = 1.25;
     p->coupling_line = 2.5;
+    p->contact_ring = -1; /* not given: ring for the tension protocol (finish) */
     p->mode_l = 2;
     p->amplitude = 0.05;
     p->fine = 0;
@@ -319,6 +320,14 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         return check_range(o, v, x == 0.0 || (x >= 1.0 && x <= 6.0),
                            "0 (the --coupling-radius) or in [1, 6] sheet spacings", err);
     }
+    if (strcmp(o, "--contact-transfer") == 0) {
+        if (strcmp(v, "smooth") == 0 || strcmp(v, "ring") == 0) {
+            p->contact_ring = strcmp(v, "ring") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --contact-transfer: unknown transfer '%s' (smooth, ring)", v);
+    }
     if (strcmp(o, "--coupling-basis") == 0) {
         if (strcmp(v, "quadratic") == 0 || strcmp(v, "linear") == 0) {
             p->coupling_linear = strcmp(v, "linear") == 0;
@@ -390,7 +399,9 @@ static int check_readable(const char *opt, const char *path, ds_err *err)
  * sphere for the free drop, and for both levels the sheet graded toward the
  * contact line and at most 0.1 under the base, sheet_g2i (docs/model.md
  * section 8, "Graded sheets" and "The sheet under the base": the most
- * accurate per second of wall time).  Their existence is the mesh reader's
+ * accurate per second of wall time); with the ring transfer the same with
+ * the ring, sheet_r2 (coarse) or sheet_r2f (fine: at most 0.05 under the
+ * base).  Their existence is the mesh reader's
  * check. */
 static void fill_default_meshes(ds_params *p)
 {
@@ -401,7 +412,12 @@ static void fill_default_meshes(ds_params *p)
         else
             snprintf(p->drop_mesh, sizeof p->drop_mesh, "meshes/drop_%s.msh", level);
     }
-    if (!p->sheet_mesh[0])
+    if (!p->sheet_mesh[0] && p->contact_ring > 0)
+        /* the ring's sheets: the line at 0.05, under the base at most 0.1 for
+         * the coarse droplet and 0.05 for the fine one, so that the base's
+         * transfer has the quadratic basis on both (QUAD_R1, coupling.c) */
+        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_r2%s.msh", p->fine ? "f" : "");
+    else if (!p->sheet_mesh[0])
         snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_g2i.msh");
 }
 
@@ -418,6 +434,16 @@ static int finish(ds_params *p, int have_protocol, ds_err *err)
                        "option --coupling-line: %g is shorter than --coupling-radius %g (the "
                        "contact-line support is long along the line)",
                        p->coupling_line, p->coupling_radius);
+    /* the ring carries the sheet's kink under the line where it can: the
+     * tension model (docs/model.md section 8, "A sheet that carries the
+     * kink") */
+    if (p->contact_ring < 0)
+        p->contact_ring = p->protocol == PROTO_TENSION;
+    if (p->contact_ring > 0 && p->command == CMD_RUN && p->protocol != PROTO_TENSION)
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --contact-transfer ring: only with --protocol tension (the ring "
+                       "moves sheet vertices in the plane, which a Skalak sheet would have to "
+                       "remap; docs/model.md section 8)");
     if (p->drop_mesh[0])
         DS_TRY(check_readable("--drop-mesh", p->drop_mesh, err));
     if (p->sheet_mesh[0])

@@ -31,6 +31,7 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_num(j, "coupling_across",
                  p->coupling_across > 0 ? p->coupling_across : p->coupling_radius);
     out_json_str(j, "coupling_basis", p->coupling_linear ? "linear" : "quadratic");
+    out_json_str(j, "contact_transfer", p->contact_ring > 0 ? "ring" : "smooth");
     out_json_str(j, "out_dir", p->out_dir);
     out_json_int(j, "threads", p->threads);
     if (p->command == CMD_BENCH)

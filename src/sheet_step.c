@@ -11,6 +11,17 @@
 
 #include "droplet.h"
 
+/* --contact-transfer ring: move the sheet's ring onto the droplet's
+ * contact line and the band with it (in the plane: the tension model's
+ * reference and current positions alike; heights are kept, the sheet step
+ * that follows settles them). */
+int sheet_ring_move(droplet_sim *s, ds_err *err)
+{
+    sheet_sim *sh = s->sheet;
+    DS_TRY(sheet_ring_follow(&s->contact.ring, &s->drop, s->x, sh->x, sh->x_ref, err));
+    return sheet_reference_moved(sh, err);
+}
+
 /* The sheet of the run, its contact with the base (flat at the start: the
  * base is already on it) and the force buffer. */
 int droplet_sim_sheet_init(droplet_sim *s, ds_err *err)
@@ -39,6 +50,10 @@ int droplet_sim_sheet_init(droplet_sim *s, ds_err *err)
     DS_TRY(sheet_contact_set_radii(&s->contact, &s->sheet->m, s->sheet->x, s->p->coupling_radius,
                                    s->p->coupling_across, s->p->coupling_line, err));
     s->contact.quad = !s->p->coupling_linear;
+    if (s->p->contact_ring > 0) {
+        DS_TRY(sheet_contact_use_ring(&s->contact, &s->sheet->m, err));
+        DS_TRY(sheet_ring_move(s, err));
+    }
     DS_TRY(sheet_contact_locate(&s->contact, &s->drop, s->x, &s->sheet->m, s->sheet->x, err));
     s->sheet_h = sheet_spacing_at_line(&s->contact, &s->sheet->m);
     return DS_OK;
@@ -119,6 +134,8 @@ int droplet_sim_sheet_step(droplet_sim *s, ds_err *err)
 {
     const mesh *m = &s->drop;
     sheet_sim *sh = s->sheet;
+    if (s->contact.use_ring)
+        DS_TRY(sheet_ring_move(s, err));
     DS_TRY(sheet_contact_locate(&s->contact, m, s->x, &sh->m, sh->x, err));
     droplet_capillary_force(m, s->x, s->cos_theta_eq, s->F, s->work);
     mesh_volume_gradient(m, s->x, s->work);

@@ -44,6 +44,11 @@ rejects coupling_radius_not_a_number run --protocol clamped --coupling-radius wi
 rejects coupling_line_out_of_range run --protocol clamped --coupling-line 0.5
 rejects coupling_across_out_of_range run --protocol tension --coupling-across 7
 rejects unknown_coupling_basis run --protocol clamped --coupling-basis cubic
+rejects unknown_contact_transfer run --protocol tension --contact-transfer sharp
+rejects ring_needs_tension run --protocol clamped --contact-transfer ring
+ringdir=$(mktemp -d)
+rejects ring_sheet_without_ring run --protocol tension --sheet-mesh meshes/sheet_g2i.msh --out "$ringdir/run"
+rm -rf "$ringdir"
 rejects coupling_line_shorter_than_radius run --protocol clamped --coupling-radius 2 --coupling-line 1.5
 rejects trailing_garbage run --protocol clamped --thickness 0.02x
 rejects unknown_protocol run --protocol bouncy

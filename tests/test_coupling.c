@@ -5,7 +5,8 @@
  * interpolated height (central differences), velocities out through W and
  * forces back through W^T conserve power, and a flat tilted sheet is
  * reproduced exactly (height and normal) by both the barycentric and the
- * smooth transfer. */
+ * smooth transfer.  The ring transfer (--contact-transfer ring): ring().
+ */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -40,6 +41,34 @@ static double height_at(sheet_contact *c, mesh *drop, double *xd, int k, const d
     }
     memcpy(q, keep, sizeof keep);
     return z;
+}
+
+/* Power: f . (W v) = (W^T f) . v for random f (on the base) and v (on the
+ * sheet); W v is the follow of a pure displacement v from positions 0 (in
+ * the plane the increment W v, the height W v_z; barycentric: W v). */
+static void power_conserved(const sheet_contact *c, const mesh *sh, int nvd, unsigned seed,
+                            const char *name, const char *tag)
+{
+    int nvs = sh->nv;
+    double *v = malloc(sizeof(double) * 3 * (size_t)nvs), *fs = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *fd = calloc(3 * (size_t)nvd, sizeof(double)), *vd = calloc(3 * (size_t)nvd, sizeof(double));
+    double *zero = calloc(3 * (size_t)nvs, sizeof(double));
+    for (int i = 0; i < 3 * nvs; i++)
+        v[i] = urand(&seed) - 0.5;
+    for (int k = 0; k < c->nbase; k++)
+        for (int a = 0; a < 3; a++)
+            fd[3 * c->vtx[k] + a] = urand(&seed) - 0.5;
+    sheet_contact_follow(c, sh, zero, v, vd);
+    sheet_contact_transfer(c, sh, fd, fs);
+    double p1 = 0, p2 = 0;
+    for (int k = 0; k < c->nbase; k++)
+        for (int a = 0; a < 3; a++)
+            p1 += fd[3 * c->vtx[k] + a] * vd[3 * c->vtx[k] + a];
+    for (int i = 0; i < 3 * nvs; i++)
+        p2 += fs[i] * v[i];
+    check(fabs(p1 - p2) < 1e-12 * (fabs(p1) + 1), name, "%s: f.(W v) = %.15f, (W^T f).v = %.15f",
+          tag, p1, p2);
+    free(v), free(fs), free(fd), free(vd), free(zero);
 }
 
 /* rho_edges: transfer radius; line_edges > 0: contact-line vertices use
@@ -147,35 +176,9 @@ static void run(double rho_edges, double across, double line_edges, mesh *drop, 
               "differences, h = 1e-6)",
               tag, tested, tested_cl, eg);
 
-    /* power: f . (W v) = (W^T f) . v for random f, v */
-    double *v = malloc(sizeof(double) * 3 * (size_t)nvs);
-    double *fs = malloc(sizeof(double) * 3 * (size_t)nvs);
-    double *fd = calloc(3 * (size_t)nvd, sizeof(double));
-    double *vd = malloc(sizeof(double) * 3 * (size_t)nvd);
-    for (int i = 0; i < 3 * nvs; i++)
-        v[i] = urand(&seed) - 0.5;
-    for (int k = 0; k < c.nbase; k++)
-        for (int a = 0; a < 3; a++)
-            fd[3 * c.vtx[k] + a] = urand(&seed) - 0.5;
-    /* W v: the follow of a pure displacement v from positions xs - v */
-    double *xs0 = malloc(sizeof(double) * 3 * (size_t)nvs);
-    for (int i = 0; i < 3 * nvs; i++)
-        xs0[i] = 0.0;
-    memset(vd, 0, sizeof(double) * 3 * (size_t)nvd);
-    /* from zero: in-plane the increment W v, height W v_z (smooth), or
-     * W v outright (barycentric) */
-    sheet_contact_follow(&c, sh, xs0, v, vd);
-    sheet_contact_transfer(&c, sh, fd, fs);
-    double p1 = 0, p2 = 0;
-    for (int k = 0; k < c.nbase; k++)
-        for (int a = 0; a < 3; a++)
-            p1 += fd[3 * c.vtx[k] + a] * vd[3 * c.vtx[k] + a];
-    for (int i = 0; i < 3 * nvs; i++)
-        p2 += fs[i] * v[i];
-    check(fabs(p1 - p2) < 1e-12 * (fabs(p1) + 1), "coupling_power_conserved",
-          "%s: f.(W v) = %.15f, (W^T f).v = %.15f", tag, p1, p2);
+    power_conserved(&c, sh, nvd, seed, "coupling_power_conserved", tag);
 
-    free(v), free(fs), free(fd), free(vd), free(xs0), free(xf), free(nb), free(xs), free(xd);
+    free(xf), free(nb), free(xs), free(xd);
     sheet_contact_free(&c);
 }
 
@@ -264,6 +267,126 @@ static void paraboloid(mesh *drop, mesh *sh)
     free(xd);
 }
 
+/* --contact-transfer ring on meshes/sheet_r2.msh: the ring follows a wavy
+ * contact line (every ring vertex on the droplet's line polygon, no sheet
+ * triangle inverted, the inside of the ring inside the line), the base
+ * reads a tilted plane exactly off the ring and on it to the second order
+ * of the line's spacing (the weights are linear in the angle, a plane is
+ * not), the ring's normals of a plane are the plane's, and the transfer
+ * conserves power. */
+static void ring(mesh *drop, const char *sheet_path)
+{
+    mesh sh;
+    ds_err err = {0};
+    if (mesh_read_msh(sheet_path, MESH_SHEET, &sh, &err) != DS_OK) {
+        check(0, "coupling_ring_mesh", "%s", err.msg);
+        return;
+    }
+    int nvs = sh.nv, nvd = drop->nv;
+    double *xs = malloc(sizeof(double) * 3 * (size_t)nvs), *xr = malloc(sizeof(double) * 3 * (size_t)nvs);
+    double *xd = malloc(sizeof(double) * 3 * (size_t)nvd), *xf = malloc(sizeof(double) * 3 * (size_t)nvd);
+    double *nb = malloc(sizeof(double) * 3 * (size_t)nvd);
+    memcpy(xs, sh.x0, sizeof(double) * 3 * (size_t)nvs);
+    memcpy(xr, sh.x0, sizeof(double) * 3 * (size_t)nvs);
+    /* the droplet's base stretched into r = 1 + 0.04 cos 3 psi + 0.02 sin psi */
+    memcpy(xd, drop->x0, sizeof(double) * 3 * (size_t)nvd);
+    for (int i = 0; i < nvd; i++) {
+        double *p = xd + 3 * i, psi = atan2(p[1], p[0]);
+        double f = 1 + 0.04 * cos(3 * psi) + 0.02 * sin(psi);
+        p[0] *= f, p[1] *= f;
+    }
+    sheet_contact c;
+    sheet_contact_init(&c, drop, &err);
+    sheet_contact_set_radii(&c, &sh, sh.x0, 1.25, 0, 2.5, &err);
+    int ok = sheet_contact_use_ring(&c, &sh, &err) == DS_OK;
+    ok = ok && sheet_ring_follow(&c.ring, drop, xd, xs, xr, &err) == DS_OK;
+    check(ok, "coupling_ring_follows", "%s: %s", sheet_path, ok ? "ring moved" : err.msg);
+    if (!ok)
+        goto done;
+    /* every ring vertex on the droplet's line polygon */
+    double don = INFINITY, dmax = 0;
+    for (int j = 0; j < c.ring.n; j++) {
+        const double *q = xs + 3 * c.ring.v[j];
+        don = INFINITY;
+        for (int e = 0; e < drop->ncl; e++) {
+            const double *a = xd + 3 * drop->cl[e], *b = xd + 3 * drop->cl[(e + 1) % drop->ncl];
+            double ex = b[0] - a[0], ey = b[1] - a[1];
+            double t = ((q[0] - a[0]) * ex + (q[1] - a[1]) * ey) / (ex * ex + ey * ey);
+            t = t < 0 ? 0 : (t > 1 ? 1 : t);
+            don = fmin(don, hypot(q[0] - a[0] - t * ex, q[1] - a[1] - t * ey));
+        }
+        dmax = fmax(dmax, don);
+    }
+    check(dmax < 1e-12, "coupling_ring_on_line", "%s: %d ring vertices, max distance from the line polygon %.2e",
+          sheet_path, c.ring.n, dmax);
+    double amin = INFINITY;
+    for (int t = 0; t < sh.nt; t++) {
+        const double *a = xs + 3 * sh.tri[3 * t], *b = xs + 3 * sh.tri[3 * t + 1], *d = xs + 3 * sh.tri[3 * t + 2];
+        double A = 0.5 * ((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]));
+        const double *a0 = sh.x0 + 3 * sh.tri[3 * t], *b0 = sh.x0 + 3 * sh.tri[3 * t + 1], *d0 = sh.x0 + 3 * sh.tri[3 * t + 2];
+        double A0 = 0.5 * ((b0[0] - a0[0]) * (d0[1] - a0[1]) - (d0[0] - a0[0]) * (b0[1] - a0[1]));
+        amin = fmin(amin, A / A0);
+    }
+    int same = 1;
+    for (int i = 0; i < 3 * nvs; i++)
+        same = same && (i % 3 == 2 || xs[i] == xr[i]);
+    check(amin > 0.5 && same, "coupling_ring_mesh_valid",
+          "%s: smallest area ratio of a moved sheet triangle %.3f (want > 0.5), reference moved "
+          "with it: %s", sheet_path, amin, same ? "yes" : "no");
+    /* a tilted plane */
+    const double gx = 0.1, gy = -0.05;
+    for (int v = 0; v < nvs; v++)
+        xs[3 * v + 2] = gx * xs[3 * v] + gy * xs[3 * v + 1] + 0.02;
+    ok = sheet_contact_locate(&c, drop, xd, &sh, xs, &err) == DS_OK;
+    check(ok, "coupling_ring_locate", "%s: %s", sheet_path, ok ? "located" : err.msg);
+    if (!ok)
+        goto done;
+    memcpy(xf, xd, sizeof(double) * 3 * (size_t)nvd);
+    sheet_contact_follow(&c, &sh, xs, xs, xf);
+    for (int i = 0; i < 3 * nvd; i++)
+        nb[i] = (i % 3 == 2) ? -1.0 : 0.0;
+    sheet_contact_normals(&c, &sh, xs, nb);
+    double eb = 0, el = 0, en = 0, pu = 0, span = 0, nl = sqrt(gx * gx + gy * gy + 1);
+    int outside = 0;
+    for (int k = 0; k < c.nbase; k++) {
+        const double *p = xf + 3 * c.vtx[k], *n = nb + 3 * c.vtx[k];
+        double e = fabs(p[2] - (gx * p[0] + gy * p[1] + 0.02)), sw = 0;
+        for (int q = c.sw_start[k]; q < c.sw_start[k + 1]; q++) {
+            sw += c.sw_w[q];
+            outside += c.cl_prev[k] < 0 && c.ring.side[c.sw_vtx[q]] > 0;
+        }
+        pu = fmax(pu, fabs(sw - 1));
+        if (c.cl_prev[k] < 0) {
+            eb = fmax(eb, e);
+            continue;
+        }
+        el = fmax(el, e);
+        double nx[3] = {gx / nl, gy / nl, -1 / nl};
+        for (int a = 0; a < 3; a++)
+            en = fmax(en, fabs(n[a] - nx[a]));
+        const double *a = xd + 3 * c.cl_prev[k], *b = xd + 3 * c.cl_next[k];
+        span = fmax(span, fmax(hypot(p[0] - a[0], p[1] - a[1]), hypot(p[0] - b[0], p[1] - b[1])));
+    }
+    /* a plane along the line is z0 + |g| r cos(psi - psi0): its second
+     * derivative in the arc length is ~|g| / r, so a fit linear in the angle
+     * over one line spacing h errs by at most ~|g| h^2 / (2 r) per unit of
+     * curvature; the bound takes |g| h^2 (r >= 0.9 here, a factor 2 spare) */
+    double bound = sqrt(gx * gx + gy * gy) * span * span;
+    check(pu < 1e-13 && eb < 1e-13 && outside == 0, "coupling_ring_base_plane",
+          "%s: off the ring max |z - plane| %.2e, max |sum w - 1| %.2e, weights outside the "
+          "ring %d", sheet_path, eb, pu, outside);
+    check(el < bound, "coupling_ring_line_plane",
+          "%s: on the ring max |z - plane| %.2e < |g| h^2 = %.2e (line spacing h = %.3f)",
+          sheet_path, el, bound, span);
+    check(en < 1e-10, "coupling_ring_normal_plane", "%s: max |n - n_plane| on the ring %.2e",
+          sheet_path, en);
+    power_conserved(&c, &sh, nvd, 11, "coupling_ring_power_conserved", sheet_path);
+done:
+    sheet_contact_free(&c);
+    free(xs), free(xr), free(xd), free(xf), free(nb);
+    mesh_free(&sh);
+}
+
 int main(void)
 {
     mesh drop, sh;
@@ -295,6 +418,14 @@ int main(void)
         return test_summary();
     }
     paraboloid(&drop, &sh);
+    ring(&drop, "meshes/sheet_r2.msh");
+    /* a sheet without the ring: one clear line */
+    sheet_contact c;
+    sheet_contact_init(&c, &drop, &err);
+    int rc = sheet_contact_use_ring(&c, &sh, &err);
+    check(rc == DS_EINPUT, "coupling_ring_missing", "sheet_g3i: status %d (want %d): %s", rc,
+          DS_EINPUT, err.msg);
+    sheet_contact_free(&c);
     mesh_free(&drop);
     mesh_free(&sh);
     return test_summary();
