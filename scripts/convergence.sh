@@ -3,8 +3,9 @@
 # issue 11): the graded sheets meshes/sheet_g1..g4 (h_cl = 0.1, 0.05,
 # 0.025, 0.0125; the far spacing 0.2 under the base's centre), the family
 # g1i..g4i (the same with the sheet under the whole base at most 0.1) and
-# the uniform sheet_coarse (0.2), and r1..r4 (g1i..g4i with the ring at
-# r = 1, run with --contact-transfer ring: lens cases only) under
+# the uniform sheet_coarse (0.2), r1..r4 (g1i..g4i with the ring at r = 1,
+# run with --contact-transfer ring: lens cases only) and r1f..r4f (the same
+# at most 0.05 under the base, for the fine droplet) under
 #   lens2   Neumann lens, theta_eq 90, T = 2 (exact: theta_u 75.522, ...)
 #   lens4   Neumann lens, theta_eq 90, T = 4 (exact from the Neumann triangle)
 #   clamped theta_eq 90, d = 0.02 (no exact answer: Richardson on g2..g4)
@@ -25,8 +26,8 @@ mkdir -p "$out"
 runs="$out/runs.csv"
 [ -f "$runs" ] || echo "case,drop,sheet,h_cl,exit,converged,steps,t_final,h_l,h_u,contact_radius,theta_l,theta_u,theta_micro,theta_micro_sheet,contact_line_z,volume_rel_error,wall_s" > "$runs"
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+a-z]*\).*/\1/p" "$2" | head -1; }
-hcl() { case $1 in coarse) echo 0.2 ;; g1|g1i|r1) echo 0.1 ;; g2|g2i|r2) echo 0.05 ;;
-                   g3|g3i|r3) echo 0.025 ;; g4|g4i|r4) echo 0.0125 ;; fine) echo 0.1 ;; esac; }
+hcl() { case $1 in coarse) echo 0.2 ;; g1|g1i|r1|r1f) echo 0.1 ;; g2|g2i|r2|r2f) echo 0.05 ;;
+                   g3|g3i|r3|r3f) echo 0.025 ;; g4|g4i|r4|r4f) echo 0.0125 ;; fine) echo 0.1 ;; esac; }
 for drop in ${DROPS:-coarse}; do
   for case in ${CASES:-lens2 lens4 clamped}; do
     case $case in

@@ -73,10 +73,11 @@ with open(out + "/errors.csv", "w") as f:
         w.writerow([r["case"], r["drop"], r["sheet"], r["h_cl"], r["converged"]] + e +
                    [r["theta_micro"], r["theta_micro_sheet"], r["steps"], r["wall_s"]])
 
-# three families of graded sheets: g1..g4 (the far spacing 0.2 under the
-# base's centre), g1i..g4i (at most 0.1 under the whole base) and r1..r4
-# (g1i..g4i with the ring, --contact-transfer ring; lens cases only)
-FAMILIES = {"g": "g%d", "gi": "g%di", "r": "r%d"}
+# four families of graded sheets: g1..g4 (the far spacing 0.2 under the
+# base's centre), g1i..g4i (at most 0.1 under the whole base), r1..r4
+# (g1i..g4i with the ring, --contact-transfer ring; lens cases only) and
+# r1f..r4f (the ring, at most 0.05 under the base)
+FAMILIES = {"g": "g%d", "gi": "g%di", "r": "r%d", "rf": "r%df"}
 orders, rich = [], []
 for case, fam in [(c, f) for c in sorted({r["case"] for r in rows}) for f in FAMILIES]:
     G = [FAMILIES[fam] % n for n in (1, 2, 3, 4)]
