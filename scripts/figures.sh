@@ -43,7 +43,8 @@ plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2
      "< awk -F, 'NR>1 && $1==\"lens-h_l\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 9 t "Neumann lens h_l on the sheet (coarse, fine; contact-line ellipse)", \
      "" u 1:2:3 w labels offset 1,1 notitle, \
      "< awk -F, 'NR>1 && $1==\"lens-h_l-disc\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 8 dt 2 t "Neumann lens h_l, plain disc transfer", \
-     "< awk -F, 'NR>1 && $1==\"lens-h_l-graded\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w p pt 11 t "Neumann lens h_l, graded sheets g1..g4, g1i..g4i (make convergence; run's s/step)"
+     "< awk -F, 'NR>1 && $1==\"lens-h_l-graded\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w p pt 11 t "Neumann lens h_l, graded sheets g1..g4, g1i..g4i (make convergence; run's s/step)", \
+     "< awk -F, 'NR>1 && $1==\"lens-h_l-ring\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w p pt 13 t "Neumann lens h_l, ring transfer on r1..r4, r1f..r4f (the tension default; run's s/step)"
 GP
 fi
 if [ -f results/isotropic/table.csv ]; then

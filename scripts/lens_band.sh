@@ -32,7 +32,7 @@ stretch() {
                  next }
     { print }' "$1" > "$3"
 }
-for cfg in ${CONFIGS:-coarse:g2i:0 fine:g2i:0 fine:g3i:0 fine:g4i:2.5}; do
+for cfg in ${CONFIGS:-coarse:g2i:0 fine:g2i:0 fine:g3i:0 fine:g4i:2.5 coarse:r2:0 fine:r2f:0}; do
   drop=${cfg%%:*}; rest=${cfg#*:}; sheet=${rest%%:*}; across=${rest#*:}
   stretch meshes/drop_$drop.msh 1.07 "$tmp/drop_${drop}_wide.msh"
   for start in 1 1.07; do

@@ -6,7 +6,8 @@
 #   rigid substrate, 60 deg cap contact radius on the coarse and fine droplet
 #   (from results/rigid/caps.csv and results/bench/step_rigid_*_2t.json)
 #   elastic-sheet coupling, Neumann lens h_l on the coarse and fine meshes,
-#   and on the graded sheets of make convergence (results/convergence)
+#   and on the graded sheets of make convergence (results/convergence),
+#   smooth transfer and ring (sheets r*)
 # -> results/speed_accuracy.csv (case, mesh, unknowns, rel_error, s_per_step)
 set -u
 bin=${DROPSHEET:-./bin/dropsheet}
@@ -54,8 +55,10 @@ done
 # against the exact lens and the run's mean wall time per step (the runs'
 # own, on the shared machine; not the bench)
 if [ -f results/convergence/runs.csv ]; then
+  # sheets r*: the ring transfer (lens-h_l-ring), the others the smooth one
   awk -F, 'NR > 1 && $1 == "lens2" && $5 == 0 && $7 > 0 {
-    printf "lens-h_l-graded,drop_%s+sheet_%s,%d,%.6f,%.6g\n", $2, $3, $2 == "fine" ? 4092 : 1037,
+    printf "%s,drop_%s+sheet_%s,%d,%.6f,%.6g\n", $3 ~ /^r/ ? "lens-h_l-ring" : "lens-h_l-graded",
+      $2, $3, $2 == "fine" ? 4092 : 1037,
       $9 / 0.26792 - 1, $18 / $7 }' \
     results/convergence/runs.csv >> "$out.tmp"
 fi
