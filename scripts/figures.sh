@@ -28,14 +28,14 @@ GP
 fi
 if [ -f results/speed_accuracy.csv ]; then
 gnuplot <<'GP'
-set terminal pngcairo size 900,650 font ",11"
+set terminal pngcairo size 900,820 font ",11"
 set output "results/figures/speed_accuracy.png"
 set termoption noenhanced
 set datafile separator ","
 set logscale xy; set grid
 set xlabel "wall time per step on 2 cores (s); free drop: two solves (Heun)"; set ylabel "relative error"
 set title "Speed against accuracy: error of a quantity with an exact answer"
-set key bottom left; set xrange [0.003:3]
+set key outside below Left reverse; set xrange [0.003:3]
 plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 7 t "free drop l=2 decay rate (sphere 1,2,3)", \
      "" u 1:2:3 w labels offset 1,1 notitle, \
      "< awk -F, 'NR>1 && $1==\"rigid-60-radius\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 5 t "rigid 60 deg contact radius (coarse, fine; LU reused)", \
@@ -44,7 +44,7 @@ plot "< awk -F, 'NR>1 && $1==\"free-drop-l2\" {print $5\",\"($4<0?-$4:$4)\",\"$2
      "" u 1:2:3 w labels offset 1,1 notitle, \
      "< awk -F, 'NR>1 && $1==\"lens-h_l-disc\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w lp pt 8 dt 2 t "Neumann lens h_l, plain disc transfer", \
      "< awk -F, 'NR>1 && $1==\"lens-h_l-graded\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w p pt 11 t "Neumann lens h_l, graded sheets g1..g4, g1i..g4i (make convergence; run's s/step)", \
-     "< awk -F, 'NR>1 && $1==\"lens-h_l-ring\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w p pt 13 t "Neumann lens h_l, ring transfer on r1..r4, r1f..r4f (the tension default; run's s/step)"
+     "< awk -F, 'NR>1 && $1==\"lens-h_l-ring\" {print $5\",\"($4<0?-$4:$4)\",\"$2}' results/speed_accuracy.csv" u 1:2 w p pt 13 t "Neumann lens h_l, ring transfer on r1..r4, r1f..r4f (the tension default; run's s/step at 1 thread)"
 GP
 fi
 if [ -f results/isotropic/table.csv ]; then
