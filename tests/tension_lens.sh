@@ -20,11 +20,16 @@
 #    must shrink from ring_coarse (tension_lens_ring_converges: h_l, h_u,
 #    theta_l, theta_u; a is within 2e-4 on both and printed), so must the
 #    droplet's absolute geometry (contact line, top, bottom);
-#  - smooth_fine (sheet_g2i): known short of 0.3 % / 0.2 deg (section 8,
-#    "What the lens's remaining error is made of"), so its shape is
-#    reported (INFO), not tested; tested are its passing the saddle of t =
-#    0.51 (the held equilibrium test) and that a, h_l and theta_l and the
-#    droplet's absolute geometry converge from smooth_coarse.
+#  - smooth_fine (sheet_g2i) at the same 0.3 % / 0.2 deg, its passing the
+#    saddle of t = 0.51 (the held equilibrium test) and the convergence of
+#    a, h_l, theta_l and the droplet's absolute geometry from
+#    smooth_coarse.  These FAIL, known (they did before the ring became the
+#    lens's default; December 20: h_l -0.92 %, theta_u +0.63 deg, t_final
+#    0.736, errors growing from coarse to fine): the smooth transfer's
+#    coarse agreement is a cancellation of three errors (section 8, "What
+#    the lens's remaining error is made of").  Kept as failing checks, not
+#    loosened: they are what the smooth transfer of the Skalak protocols
+#    still owes.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -39,16 +44,16 @@ lens() { # name mesh tol dtol [args] -> prints checks, writes $tmp/err_<name>
   s="$tmp/$name/summary.json"
   awk -v a=$(num contact_radius "$s") -v hu=$(num h_u "$s") -v hl=$(num h_l "$s") -v zc=$(num contact_line_z "$s") \
       -v tu=$(num theta_u_deg "$s") -v tl=$(num theta_l_deg "$s") -v tol=$tol -v dtol=$dtol \
-      -v mesh=$name -v wall=$wall -v steps=$(num steps "$s") -v ef="$tmp/err_$name" -v info=${INFO:-0} 'BEGIN {
+      -v mesh=$name -v wall=$wall -v steps=$(num steps "$s") -v ef="$tmp/err_$name" 'BEGIN {
     ae = 1.03763; hue = 0.80375; hle = 0.26792; tue = 75.522; tle = 28.955
     e1 = (a - ae) / ae; e2 = (hu - hue) / hue; e3 = (hl - hle) / hle
     ok = (e1 < tol && -e1 < tol && e2 < tol && -e2 < tol && e3 < tol && -e3 < tol)
-    pass = info ? "INFO" : (ok ? "PASS" : "FAIL")
+    pass = ok ? "PASS" : "FAIL"
     printf "%s tension_lens_shape_%s: a=%.5f (%+.2f%%) h_u=%.5f (%+.2f%%) h_l=%.5f (%+.2f%%) tol %.1f%%, %d steps, %d s\n",
       pass, mesh, a, 100*e1, hu, 100*e2, hl, 100*e3, 100*tol, steps, wall
     okt = (tu - tue < dtol && tue - tu < dtol && tl - tle < dtol && tle - tl < dtol)
     printf "%s tension_lens_angles_%s: theta_u=%.3f (exact %.3f) theta_l=%.3f (exact %.3f), tol %.2f deg\n",
-      info ? "INFO" : (okt ? "PASS" : "FAIL"), mesh, tu, tue, tl, tle, dtol
+      okt ? "PASS" : "FAIL", mesh, tu, tue, tl, tle, dtol
     a1 = e1 < 0 ? -e1 : e1; a3 = e3 < 0 ? -e3 : e3; du = tu - tue; dl = tl - tle
     a2 = e2 < 0 ? -e2 : e2
     # absolute geometry: contact line, top, bottom (exact 0, h_u, -h_l)
@@ -79,7 +84,7 @@ converges() {
 if [ -n "${DS_VALIDATE:-}" ]; then
   lens ring_fine fine 0.003 0.2
   converges ring ring_coarse ring_fine 1
-  INFO=1 lens smooth_fine fine 0.003 0.2 --contact-transfer smooth
+  lens smooth_fine fine 0.003 0.2 --contact-transfer smooth
   # the held equilibrium test (docs/model.md section 7, "Why the hold"):
   # without it the smooth fine lens stopped at t = 0.51 next to a saddle,
   # before a contact-line event at t ~ 0.7 took it to its resting state (t = 1.15)
