@@ -5,8 +5,9 @@
 # bitwise, with the thread count fixed (--threads 1), except the wall-time
 # fields wall_s and time_per_step_s.  Both runs write into the same path
 # (the reference is moved away), so inputs.out_dir agrees too.  Then the
-# refusals: a resume with other inputs, or from a checkpoint of another code
-# version, exits with status 2 and one line.
+# ring lens (tension protocol) the same way, and the refusals: a resume
+# with other inputs, or from a checkpoint of another code version, exits
+# with status 2 and one line.
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 pid=
@@ -44,6 +45,28 @@ for f in series.csv drop_final.vtu footprint.csv; do cmp -s "$tmp/ref/$f" "$tmp/
 steps=$(sed -n 's/.*"steps": *\([0-9]*\).*/\1/p' "$tmp/run/summary.json" | head -1)
 [ $rc -eq 0 ] && [ "$nd" -eq 0 ] && [ $same -eq 3 ] && ok=PASS || ok=FAIL
 echo "$ok resume_same_result_bitwise: resume exit $rc, summary.json: $nd lines differ from the uninterrupted run (of $(wc -l < "$tmp/a"); wall_s, time_per_step_s left out), $same of 3 of series.csv, drop_final.vtu, footprint.csv identical, $steps steps $(head -n 1 "$tmp/err")$([ "$nd" -gt 0 ] && diff "$tmp/a" "$tmp/b" | grep "^[<>]" | head -4 | tr "\n" " ")"
+
+# the same for the lens with the ring transfer (--contact-transfer ring, the
+# tension default): the ring's place is restored from the droplet's line
+rargs="run --protocol tension --tension 2 --theta-eq 90 --mesh coarse --t-end 0.15 --threads 1 --quiet"
+"$bin" $rargs --out "$tmp/rref" || echo "FAIL resume_ring_reference_run: exit status $?"
+"$bin" $rargs --checkpoint-every 5 --out "$tmp/rrun" &
+pid=$!
+n=0
+while [ $n -lt 600 ] && [ ! -f "$tmp/rrun/checkpoint.bin" ] && kill -0 $pid 2>/dev/null; do
+  sleep 0.1; n=$((n + 1))
+done
+sleep 0.3
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+krc=$?
+pid=
+"$bin" run --resume "$tmp/rrun" 2> "$tmp/err"
+rc=$?
+same=0
+for f in series.csv drop_final.vtu sheet_final.vtu footprint.csv; do cmp -s "$tmp/rref/$f" "$tmp/rrun/$f" && same=$((same + 1)); done
+[ $krc -eq 137 ] && [ $rc -eq 0 ] && [ $same -eq 4 ] && ok=PASS || ok=FAIL
+echo "$ok resume_ring_same_result_bitwise: killed with exit $krc (137 = SIGKILL), resume exit $rc, $same of 4 of series.csv, drop_final.vtu, sheet_final.vtu, footprint.csv identical to the uninterrupted run"
 
 refuses() { # name args...
   name=$1; shift
