@@ -104,6 +104,31 @@ void skalak_tris_free(skalak_tris *s)
     memset(s, 0, sizeof *s);
 }
 
+int skalak_tris_set_reference(skalak_tris *s, const double *x_ref)
+{
+    const int nt = s->nt, *tri = s->tri;
+    memcpy(s->x_ref, x_ref, (size_t)3 * s->nv * sizeof *x_ref);
+    for (int t = 0; t < nt; t++) {
+        const double *X0 = x_ref + 3 * tri[3 * t], *X1 = x_ref + 3 * tri[3 * t + 1],
+                     *X2 = x_ref + 3 * tri[3 * t + 2];
+        double E1[3], E2[3];
+        vsub(X1, X0, E1);
+        vsub(X2, X0, E2);
+        /* D_ref = [[a, b], [0, c]] in the frame e1 = E1/a, e2 _|_ e1 in-plane */
+        double a = sqrt(vdot(E1, E1));
+        double b = a > 0.0 ? vdot(E1, E2) / a : 0.0;
+        double c2 = vdot(E2, E2) - b * b;
+        double c = c2 > 0.0 ? sqrt(c2) : 0.0;
+        if (!(a > 0.0) || !(c > 1e-12 * a))
+            return SHEET_EMESH;
+        s->shape[t] = 1.0 / a;
+        s->shape[nt + t] = -b / (a * c);
+        s->shape[2 * nt + t] = 1.0 / c;
+        s->shape[3 * nt + t] = 0.5 * a * c;
+    }
+    return 0;
+}
+
 int skalak_tris_init(skalak_tris *s, int nv, int nt, const int *tri, const double *x_ref)
 {
     memset(s, 0, sizeof *s);
@@ -121,26 +146,9 @@ int skalak_tris_init(skalak_tris *s, int nv, int nt, const int *tri, const doubl
         return SHEET_ENOMEM;
     }
     memcpy(s->tri, tri, (size_t)3 * nt * sizeof *tri);
-    memcpy(s->x_ref, x_ref, (size_t)3 * nv * sizeof *x_ref);
-    for (int t = 0; t < nt; t++) {
-        const double *X0 = x_ref + 3 * tri[3 * t], *X1 = x_ref + 3 * tri[3 * t + 1],
-                     *X2 = x_ref + 3 * tri[3 * t + 2];
-        double E1[3], E2[3];
-        vsub(X1, X0, E1);
-        vsub(X2, X0, E2);
-        /* D_ref = [[a, b], [0, c]] in the frame e1 = E1/a, e2 _|_ e1 in-plane */
-        double a = sqrt(vdot(E1, E1));
-        double b = a > 0.0 ? vdot(E1, E2) / a : 0.0;
-        double c2 = vdot(E2, E2) - b * b;
-        double c = c2 > 0.0 ? sqrt(c2) : 0.0;
-        if (!(a > 0.0) || !(c > 1e-12 * a)) {
-            skalak_tris_free(s);
-            return SHEET_EMESH;
-        }
-        s->shape[t] = 1.0 / a;
-        s->shape[nt + t] = -b / (a * c);
-        s->shape[2 * nt + t] = 1.0 / c;
-        s->shape[3 * nt + t] = 0.5 * a * c;
+    if (skalak_tris_set_reference(s, x_ref)) {
+        skalak_tris_free(s);
+        return SHEET_EMESH;
     }
     rc = sheet_corners_init(&s->cn, nv, nt, tri);
     if (rc) {

@@ -74,6 +74,9 @@ typedef struct skalak_tris {
 } skalak_tris;
 
 int skalak_tris_init(skalak_tris *s, int nv, int nt, const int *tri, const double *x_ref);
+/* New reference positions on the same triangles (no allocation): 0, or
+ * SHEET_EMESH if a triangle degenerated (its data then partly updated). */
+int skalak_tris_set_reference(skalak_tris *s, const double *x_ref);
 void skalak_tris_free(skalak_tris *s);
 
 /* Tuned: OpenMP (and SIMD) over triangles into s->work, then a gather over

@@ -155,11 +155,7 @@ int sheet_sim_init_mesh(sheet_sim *s, const ds_params *p, mesh *m, ds_err *err)
 
 int sheet_reference_moved(sheet_sim *s, ds_err *err)
 {
-    skalak_tris_free(&s->sk);
-    int rc = skalak_tris_init(&s->sk, s->nv, s->nt, s->m.tri, s->x_ref);
-    if (rc == SHEET_ENOMEM)
-        return ds_fail(err, DS_ENUMERIC, "sheet: out of memory");
-    if (rc)
+    if (skalak_tris_set_reference(&s->sk, s->x_ref))
         return ds_fail(err, DS_ENUMERIC,
                        "sheet: a triangle degenerated when the ring moved its reference");
     sheet_friction(s, s->x_ref, s->friction);
