@@ -379,7 +379,8 @@ static double quad_share(double R)
 }
 
 /* Kernel matrix A (mls_shape) of base vertex k where the sheet's local
- * spacing is hsv: the disc of radius rho max(hsv, hd_k), or on the contact
+ * spacing is hsv, its support widened by scale (1 but where the ring cuts
+ * the disc): the disc of radius rho max(hsv, hd_k), or on the contact
  * line the ellipse rho_n hsv across the line and rho_t max(hsv, hd_k)
  * along it (direction from its two neighbours; a collapsed line keeps the
  * disc).  The transfer resolves the coarser of the two meshes along the
@@ -387,16 +388,16 @@ static double quad_share(double R)
  * quad_share on the disc of an interior base vertex (under the base, where
  * the sheet is smooth), 0 on the contact line (across the ridge). */
 static double kernel_matrix(const sheet_contact *c, int k, const double *xd, double hsv,
-                            double A[4])
+                            double scale, double A[4])
 {
     double hmax = fmax(hsv, c->hd[k]);
-    A[0] = A[3] = 1 / (c->rho * hmax);
+    A[0] = A[3] = 1 / (c->rho * hmax * scale);
     A[1] = A[2] = 0;
     if (c->rho_t > 0 && c->cl_prev[k] >= 0) {
         const double *a = xd + 3 * c->cl_prev[k], *b = xd + 3 * c->cl_next[k];
         double tx = b[0] - a[0], ty = b[1] - a[1], tl = sqrt(tx * tx + ty * ty);
         if (tl > 0) {
-            double rt = c->rho_t * hmax, rn = c->rho_n * hsv;
+            double rt = c->rho_t * hmax * scale, rn = c->rho_n * hsv * scale;
             tx /= tl, ty /= tl;
             A[0] = tx / rt, A[1] = ty / rt;
             A[2] = -ty / rn, A[3] = tx / rn;
@@ -495,6 +496,64 @@ static int ring_weights(const sheet_contact *c, int k, const double *xd, int *vt
     return n;
 }
 
+/* The sheet vertices within base vertex k's support widened by scale
+ * (with the ring: inside the ring only), into nb if non-NULL; their count. */
+static int disc_vertices(const sheet_contact *c, int k, const double *p, const double *xs,
+                         double scale, int *nb)
+{
+    double reach = c->reach[k] * scale;
+    int ci = (int)floor((p[0] - c->vx0) / c->vh), cj = (int)floor((p[1] - c->vy0) / c->vh), n = 0;
+    for (int j = cj - 1; j <= cj + 1; j++)
+        for (int i = ci - 1; i <= ci + 1; i++) {
+            if (i < 0 || j < 0 || i >= c->vg || j >= c->vg)
+                continue;
+            int cell = j * c->vg + i;
+            for (int m = c->vcell_start[cell]; m < c->vcell_start[cell + 1]; m++) {
+                int v = c->vcell_v[m];
+                double dx = p[0] - xs[3 * v], dy = p[1] - xs[3 * v + 1];
+                if (dx * dx + dy * dy >= reach * reach)
+                    continue;
+                if (c->use_ring && c->ring.side[v] > 0)
+                    continue;
+                if (nb)
+                    nb[n] = v;
+                n++;
+            }
+        }
+    return n;
+}
+
+/* MLS shape functions of base vertex k over its n support vertices at
+ * c->sw_vtx + q0 (support widened by scale), into c->sw_w, and their xy
+ * gradients into c->sw_dw (central differences, step 1e-5 of the
+ * narrowest reach; the radii follow hs(p) in the quotients too).  1 if
+ * the MLS is singular. */
+static int disc_shape(sheet_contact *c, int k, const double *xd, const double *xs, int q0, int n,
+                      double scale)
+{
+    const double *p = xd + 3 * c->vtx[k], *hg = c->hsg + 3 * k;
+    const int *nb = c->sw_vtx + q0;
+    double *N = c->sw_w + q0, *G = c->sw_tmp, A[4], pp[2];
+    double hstep = 1e-5 * c->rho_n * hg[0];
+    double alpha = kernel_matrix(c, k, xd, hg[0], scale, A);
+    if (mls_shape(p, n, nb, xs, A, alpha, N))
+        return 1;
+    for (int d = 0; d < 2; d++) {
+        pp[0] = p[0], pp[1] = p[1];
+        pp[d] += hstep;
+        alpha = kernel_matrix(c, k, xd, hg[0] + hstep * hg[1 + d], scale, A);
+        if (mls_shape(pp, n, nb, xs, A, alpha, G))
+            return 1;
+        pp[d] -= 2 * hstep;
+        alpha = kernel_matrix(c, k, xd, hg[0] - hstep * hg[1 + d], scale, A);
+        if (mls_shape(pp, n, nb, xs, A, alpha, G + n))
+            return 1;
+        for (int q = 0; q < n; q++)
+            c->sw_dw[2 * (q0 + q) + d] = (G[q] - G[n + q]) / (2 * hstep);
+    }
+    return 0;
+}
+
 /* Smooth transfer weights of every base vertex: the MLS shape functions
  * of the sheet vertices in its support, and their xy gradients (central
  * differences of the shape functions, step 1e-5 of the narrowest radius: ~1e-9
@@ -507,7 +566,6 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
         nnz = 0;
         for (int k = 0; k < c->nbase; k++) {
             const double *p = xd + 3 * c->vtx[k];
-            const double *hg = c->hsg + 3 * k;
             int q0 = nnz;
             if (c->use_ring && c->cl_prev[k] >= 0) {
                 int nr = ring_weights(c, k, xd, pass ? c->sw_vtx + q0 : NULL,
@@ -529,66 +587,19 @@ static int smooth_weights(sheet_contact *c, const double *xd, const double *xs)
              * grows by RING_GROW up to twice (the vertex grid is built for
              * that reach) */
             int ntry = c->use_ring ? 3 : 1, singular = 1;
-            for (int tr = 0; tr < ntry && singular; tr++) {
-            double scale = tr == 0 ? 1 : (tr == 1 ? RING_GROW : RING_GROW * RING_GROW);
-            double reach = c->reach[k] * scale;
-            int ci = (int)floor((p[0] - c->vx0) / c->vh), cj = (int)floor((p[1] - c->vy0) / c->vh);
-            nnz = q0;
-            for (int j = cj - 1; j <= cj + 1; j++)
-                for (int i = ci - 1; i <= ci + 1; i++) {
-                    if (i < 0 || j < 0 || i >= c->vg || j >= c->vg)
-                        continue;
-                    int cell = j * c->vg + i;
-                    for (int m = c->vcell_start[cell]; m < c->vcell_start[cell + 1]; m++) {
-                        int v = c->vcell_v[m];
-                        double dx = p[0] - xs[3 * v], dy = p[1] - xs[3 * v + 1];
-                        if (dx * dx + dy * dy >= reach * reach)
-                            continue;
-                        if (c->use_ring && c->ring.side[v] > 0)
-                            continue;
-                        if (pass)
-                            c->sw_vtx[nnz] = v;
-                        nnz++;
-                    }
-                }
-            if (!pass) {
-                singular = tr + 1 < ntry; /* count the widest disc */
-                continue;
-            }
-            c->sw_start[k] = q0;
-            c->sw_start[k + 1] = nnz;
-            int n = nnz - q0;
-            const int *nb = c->sw_vtx + q0;
-            double *N = c->sw_w + q0, *G = c->sw_tmp;
-            double A[4];
-            double alpha = kernel_matrix(c, k, xd, hg[0], A);
-            double hstep = 1e-5 * c->rho_n * hg[0], pp[2]; /* 1e-5 of the narrowest reach */
-            for (int q = 0; q < 4; q++)
-                A[q] /= scale;
-            if (mls_shape(p, n, nb, xs, A, alpha, N)) {
-                if (tr + 1 < ntry)
+            double scale = 1;
+            for (int tr = 0; tr < ntry && singular; tr++, scale *= RING_GROW) {
+                nnz = q0 + disc_vertices(c, k, p, xs, scale, pass ? c->sw_vtx + q0 : NULL);
+                if (!pass) {
+                    singular = tr + 1 < ntry; /* count the widest disc */
                     continue;
+                }
+                c->sw_start[k] = q0;
+                c->sw_start[k + 1] = nnz;
+                singular = disc_shape(c, k, xd, xs, q0, nnz - q0, scale);
+            }
+            if (singular)
                 return 1;
-            }
-            singular = 0;
-            for (int d = 0; d < 2; d++) {
-                pp[0] = p[0], pp[1] = p[1];
-                pp[d] += hstep;
-                alpha = kernel_matrix(c, k, xd, hg[0] + hstep * hg[1 + d], A);
-                for (int q = 0; q < 4; q++)
-                    A[q] /= scale;
-                if (mls_shape(pp, n, nb, xs, A, alpha, G))
-                    return 1;
-                pp[d] -= 2 * hstep;
-                alpha = kernel_matrix(c, k, xd, hg[0] - hstep * hg[1 + d], A);
-                for (int q = 0; q < 4; q++)
-                    A[q] /= scale;
-                if (mls_shape(pp, n, nb, xs, A, alpha, G + n))
-                    return 1;
-                for (int q = 0; q < n; q++)
-                    c->sw_dw[2 * (q0 + q) + d] = (G[q] - G[n + q]) / (2 * hstep);
-            }
-            }
         }
         if (!pass && nnz > c->sw_cap) {
             free(c->sw_vtx);
