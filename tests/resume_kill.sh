@@ -16,18 +16,25 @@ args="run --protocol rigid --theta-eq 60 --mesh coarse --t-end 0.15 --threads 1 
 "$bin" $args --out "$tmp/run" || echo "FAIL resume_reference_run: exit status $?"
 mv "$tmp/run" "$tmp/ref"
 
-"$bin" $args --checkpoint-every 5 --out "$tmp/run" &
-pid=$!
-n=0
-while [ $n -lt 600 ] && [ ! -f "$tmp/run/checkpoint.bin" ] && kill -0 $pid 2>/dev/null; do
-  sleep 0.1; n=$((n + 1))
-done
-sleep 0.3 # into the middle of a later step
-ck=$(grep -a -m 1 '^state ' "$tmp/run/checkpoint.bin" 2>/dev/null)
-kill -9 $pid 2>/dev/null
-wait $pid 2>/dev/null
-rc=$?
-pid=
+# kill_mid_run DIR ARGS...: start a checkpointed run into DIR, SIGKILL it
+# 0.3 s after its first checkpoint (into a later step); $ck: the checkpoint's
+# state line just before the kill, $rc: the run's exit status
+kill_mid_run() {
+  dir=$1; shift
+  "$bin" "$@" --checkpoint-every 5 --out "$dir" &
+  pid=$!
+  n=0
+  while [ $n -lt 600 ] && [ ! -f "$dir/checkpoint.bin" ] && kill -0 $pid 2>/dev/null; do
+    sleep 0.1; n=$((n + 1))
+  done
+  sleep 0.3
+  ck=$(grep -a -m 1 '^state ' "$dir/checkpoint.bin" 2>/dev/null)
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  rc=$?
+  pid=
+}
+kill_mid_run "$tmp/run" $args
 ck_after=$(grep -a -m 1 '^state ' "$tmp/run/checkpoint.bin" 2>/dev/null)
 [ $rc -eq 137 ] && [ ! -f "$tmp/run/summary.json" ] && [ -n "$ck_after" ] && ok=PASS || ok=FAIL
 echo "$ok resume_killed_mid_run: exit $rc (137 = SIGKILL), no summary yet, checkpoint '$ck_after' (seen before the kill: '$ck')"
@@ -50,17 +57,8 @@ echo "$ok resume_same_result_bitwise: resume exit $rc, summary.json: $nd lines d
 # tension default): the ring's place is restored from the droplet's line
 rargs="run --protocol tension --tension 2 --theta-eq 90 --mesh coarse --t-end 0.15 --threads 1 --quiet"
 "$bin" $rargs --out "$tmp/rref" || echo "FAIL resume_ring_reference_run: exit status $?"
-"$bin" $rargs --checkpoint-every 5 --out "$tmp/rrun" &
-pid=$!
-n=0
-while [ $n -lt 600 ] && [ ! -f "$tmp/rrun/checkpoint.bin" ] && kill -0 $pid 2>/dev/null; do
-  sleep 0.1; n=$((n + 1))
-done
-sleep 0.3
-kill -9 $pid 2>/dev/null
-wait $pid 2>/dev/null
-krc=$?
-pid=
+kill_mid_run "$tmp/rrun" $rargs
+krc=$rc
 "$bin" run --resume "$tmp/rrun" 2> "$tmp/err"
 rc=$?
 same=0
