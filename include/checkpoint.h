@@ -25,6 +25,7 @@
 #include "output.h"
 #include "params.h"
 #include "step.h"
+#include "timestep.h"
 
 #define CHECKPOINT_FILE "checkpoint.bin"
 
@@ -35,6 +36,8 @@ typedef struct run_loop {
     double max_de, max_de_remesh; /* largest energy increase in one step */
     double e_prev;          /* energy after the last step */
     double wall_before;     /* wall seconds of the legs before this process */
+    dt_control dtc;         /* the adaptive step (include/timestep.h) */
+    double t_window, t_residual; /* first time each equilibrium test held (-1: not yet) */
 } run_loop;
 
 /* main(): `run --resume DIR [options]` becomes the checkpoint's command line

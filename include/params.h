@@ -28,7 +28,10 @@ typedef struct ds_params {
     char drop_mesh[256];    /* empty: meshes/drop_<coarse|fine>.msh */
     char sheet_mesh[256];   /* empty: meshes/sheet_<coarse|fine>.msh */
     /* time integration */
-    double dt;              /* fixed step (> 0) or 0 for automatic */
+    double dt;              /* fixed step (> 0) or 0 for adaptive (include/timestep.h) */
+    int dt_control;         /* adaptive step: DT_CONTROL_END or _TRAJECTORY (include/timestep.h) */
+    double dt_tol;          /* adaptive step, trajectory: local error per step, relative */
+    double dt_max;          /* adaptive step: largest step */
     double t_end;           /* end time cap; the run stops earlier at equilibrium */
     double t_relax;         /* relaxation before stretching (0.05) */
     double strain_rate;     /* de/dt of the stretching stage */

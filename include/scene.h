@@ -10,7 +10,14 @@
 
 typedef struct scene_summary {
     int converged;
+    /* the two equilibrium tests (docs/model.md section 7): the residual of
+     * the equilibrium conditions (include/equilibrium.h) and the speed
+     * window; converged: both hold.  When each first held (NAN: never) */
+    double t_residual, t_window;
+    double equilibrium_residual, residual_cap, residual_line;
     long steps;
+    double dt_min, dt_max, dt_median; /* over the accepted steps */
+    int dt_retries;                   /* failed steps retried smaller */
     double t_final, wall_s, time_per_step_s;
     double h_l, h_u, h, theta_l_deg, theta_u_deg, theta_macro_deg, theta_micro_deg;
     double theta_micro_base_deg; /* against the droplet's wetted base (inner side) */

@@ -21,6 +21,7 @@
 #include "params.h"
 #include "stokes_panel.h"
 #include "system.h"
+#include "equilibrium.h"
 
 enum substrate_kind { SUBSTRATE_NONE = 0, SUBSTRATE_RIGID = 1, SUBSTRATE_SHEET = 2 };
 
@@ -74,6 +75,8 @@ typedef struct droplet_sim {
     /* diagnostics of the last step */
     double energy, volume, max_speed, pressure, rcond, dt_last;
     double max_shape_speed; /* largest normal (shape-changing) vertex speed */
+    eq_residual eqr;      /* equilibrium residual at the positions of the last solve */
+    double *eq_work;      /* 4 nv: its scratch */
     double t_assembly, t_factor, t_other; /* accumulated seconds */
     long long n_eval;
 } droplet_sim;

@@ -330,7 +330,7 @@ static int io_sheet(ckio *c, droplet_sim *s)
     X(double, V0) X(double, t_assembly) X(double, t_factor) X(double, t_other)               \
     X(double, t_sheet) X(long, steps) X(long long, n_eval) X(int, sheet_iterations)          \
     X(int, sheet_substeps) X(int, remeshed_last) X(int, n_remesh)         \
-    X(int, retargeted_last) X(int, n_retarget)
+    X(int, retargeted_last) X(int, n_retarget) X(eq_residual, eqr)
 #define CK_FIELD(type, f) type f;
 typedef struct ck_diag {
     CK_DIAG(CK_FIELD)

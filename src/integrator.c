@@ -103,13 +103,14 @@ typedef struct step_good {
     double max_speed, pressure, rcond, dt_last, max_shape_speed;
     double sheet_energy, sheet_strain;
     double V0;
+    eq_residual eqr;
     int sheet_iterations, sheet_substeps, remeshed_last, n_remesh, retargeted_last, n_retarget;
 } step_good;
 
 static void keep_good(const droplet_sim *s, step_good *g)
 {
     *g = (step_good){s->max_speed, s->pressure, s->rcond, s->dt_last, s->max_shape_speed,
-                     s->sheet_energy, s->sheet ? s->sheet->strain : 0.0, s->V0,
+                     s->sheet_energy, s->sheet ? s->sheet->strain : 0.0, s->V0, s->eqr,
                      s->sheet_iterations, s->sheet_substeps, s->remeshed_last, s->n_remesh,
                      s->retargeted_last, s->n_retarget};
     memcpy(s->u_good, s->u, sizeof(double) * 3 * (size_t)s->drop.nv);
@@ -132,6 +133,7 @@ static int roll_back(droplet_sim *s, const step_good *g, int sheet_moved, int rc
     s->remeshed_last = g->remeshed_last;
     s->n_remesh = g->n_remesh;
     s->V0 = g->V0;
+    s->eqr = g->eqr;
     s->retargeted_last = g->retargeted_last;
     s->n_retarget = g->n_retarget;
     if (s->sheet && sheet_moved) {

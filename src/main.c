@@ -62,7 +62,14 @@ static void print_help(FILE *fp)
         "                   toward the contact line, for both --mesh levels)\n"
         "\n"
         "time integration:\n"
-        "  --dt DT          fixed time step, >= 0; 0 = automatic stable step (default %g)\n"
+        "  --dt DT          fixed time step, >= 0; 0 = adaptive (default %g; the free\n"
+        "                   drop keeps the fixed stable step of explicit Heun)\n"
+        "  --dt-control C   adaptive step for: end (the resting state only; the step\n"
+        "                   grows as the shape settles, no relax_rate; default) or\n"
+        "                   trajectory (error-controlled path, relax_rate reported)\n"
+        "  --dt-tol E       trajectory: local error per step relative to the rate of\n"
+        "                   the contact angle and line radius, in (0, 1] (default %g)\n"
+        "  --dt-max T       adaptive step: largest step, > 0 (default %g)\n"
         "  --t-end T        end time cap, > 0; the run stops earlier at equilibrium\n"
         "                   (default %g: until equilibrium, stretching included)\n"
         "  --scheme S       implicit (semi-implicit capillary step, default) or explicit\n"
@@ -111,7 +118,7 @@ static void print_help(FILE *fp)
         "matrix and dgemm at its order, timed in the same process).\n"
         "exit status: 0 success, 2 invalid input, 3 numerical failure.\n",
         params_protocol_name(d.protocol), d.theta_eq_deg, d.thickness, d.strain,
-        params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.t_end,
+        params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.dt_tol, d.dt_max, d.t_end,
         d.lu_mixed ? "mixed" : "double", d.coupling_radius, d.coupling_line, d.t_relax,
         d.strain_rate, d.out_dir, d.threads, d.steps);
 }

@@ -36,6 +36,8 @@ void params_defaults(ds_params *p)
     p->amplitude = 0.05;
     p->fine = 0;
     p->dt = 0.0;
+    p->dt_tol = 0.01;
+    p->dt_max = 0.05;
     p->t_end = T_END_CAP; /* until equilibrium, under this cap (SPEC section 7) */
     p->t_relax = 0.05;
     p->strain_rate = 1.0;
@@ -255,6 +257,23 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         DS_TRY(parse_double(o, v, &x, err));
         p->dt = x;
         return check_range(o, v, x >= 0.0, ">= 0 (0 = automatic)", err);
+    }
+    if (strcmp(o, "--dt-control") == 0) {
+        if (strcmp(v, "end") == 0 || strcmp(v, "trajectory") == 0) {
+            p->dt_control = strcmp(v, "trajectory") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "%s: unknown value '%s' (end|trajectory)", o, v);
+    }
+    if (strcmp(o, "--dt-tol") == 0) {
+        DS_TRY(parse_double(o, v, &x, err));
+        p->dt_tol = x;
+        return check_range(o, v, x > 0.0 && x <= 1.0, "in (0, 1]", err);
+    }
+    if (strcmp(o, "--dt-max") == 0) {
+        DS_TRY(parse_double(o, v, &x, err));
+        p->dt_max = x;
+        return check_range(o, v, x > 0.0, "> 0", err);
     }
     if (strcmp(o, "--t-end") == 0) {
         DS_TRY(parse_double(o, v, &x, err));

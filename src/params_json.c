@@ -21,6 +21,9 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_num(j, "dt", p->dt);
     out_json_num(j, "t_end", p->t_end);
     out_json_num(j, "t_relax", p->t_relax);
+    out_json_str(j, "dt_control", p->dt_control ? "trajectory" : "end");
+    out_json_num(j, "dt_tol", p->dt_tol);
+    out_json_num(j, "dt_max", p->dt_max);
     out_json_num(j, "strain_rate", p->strain_rate);
     out_json_str(j, "scheme", p->explicit_step ? "explicit" : "implicit");
     out_json_str(j, "sheet", p->sheet_static ? "static" : "implicit");

@@ -19,6 +19,7 @@
 #include "scene.h"
 #include "sheet.h"
 #include "step.h"
+#include "timestep.h"
 
 /* Equilibrium (SPEC section 4; docs/model.md "Equilibrium test"), after the
  * protocol's stretching has finished, over the last EQ_WINDOW of the run:
@@ -57,6 +58,12 @@
 #define EQ_DENERGY 1e-4
 #define EQ_WINDOW 0.1
 #define EQ_HOLD 0.2
+/* Residual of the certified test: on the coarse meshes the BEM's steady
+ * tangential currents leave 1e-4 .. 9e-4 at rest (rigid 75 deg, dt 0.002
+ * .. 0.05; clamped 90 deg 6e-4), and a line residual g is an angle error
+ * g / sin(theta) rad: 1e-3 is 0.06 deg at 90 deg, a cap residual 1e-3 a
+ * curvature error of 6e-4 relative (Laplace pressure ~1.7). */
+#define EQ_RESIDUAL 1e-3
 #define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
 #define FRAME_SPAN 5.0
 
@@ -64,8 +71,8 @@
 static const char *series_cols[] = {"t",  "energy",     "volume",          "max_speed",
                                     "pressure", "dt", "observable", "max_normal_speed",
                                     "rms_normal_speed", "line_speed", "line_radius",
-                                    "line_cx", "line_cy"};
-enum { NSERIES = 13, COL_T = 0, COL_E = 1, COL_DT = 5, COL_RMS = 8, COL_LR = 10 };
+                                    "line_cx", "line_cy", "equilibrium_residual"};
+enum { NSERIES = 14, COL_T = 0, COL_E = 1, COL_DT = 5, COL_RMS = 8, COL_LR = 10, COL_RES = 13 };
 
 /* The sheet with its Cauchy stress (cell data) and vertical displacement
  * (point data); name "sheet_NNNN.vtu". */
@@ -284,6 +291,30 @@ static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drif
     }
 }
 
+/* The certified test (docs/model.md section 7; include/equilibrium.h): the
+ * residual of the equilibrium conditions below EQ_RESIDUAL (gamma/R0 on the
+ * cap, gamma on the line) at every step of the last EQ_HOLD, after the
+ * protocol's stretching.  Held over EQ_HOLD for the same reason as the
+ * window test: a flow that passes close to a saddle has a small residual
+ * there, which grows again as it leaves. */
+static int residual_at_rest(const csv_table *t, double t_settled)
+{
+    if (t->nrow < 2)
+        return 0;
+    size_t last = t->nrow - 1;
+    double t1 = csv_table_get(t, last, COL_T);
+    if (t1 - EQ_HOLD < t_settled)
+        return 0;
+    for (size_t j = last;; j--) {
+        if (!(csv_table_get(t, j, COL_RES) < EQ_RESIDUAL))
+            return 0;
+        if (csv_table_get(t, j, COL_T) <= t1 - EQ_HOLD)
+            return 1;
+        if (j == 0)
+            return 0;
+    }
+}
+
 /* The outputs of a run, also of a failed one (they hold its last good
  * state).  Each file is tried even if an earlier one failed (a full disk may
  * still take the small summary); the first failure is returned. */
@@ -316,6 +347,10 @@ static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, cons
         sum.decay_rel_error = rate_linear / sum.decay_rate_theory - 1.0;
     }
     sum.converged = converged;
+    sum.dt_retries = lp->dtc.retries;
+    sum.t_window = lp->t_window >= 0 ? lp->t_window : NAN;
+    sum.t_residual = lp->t_residual >= 0 ? lp->t_residual : NAN;
+
     sum.wall_s = wall;
     sum.max_energy_increase = lp->max_de;
     sum.max_energy_increase_remesh = lp->max_de_remesh;
@@ -370,6 +405,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         s.energy = lp.e_prev;
         s.volume = mesh_volume(&s.drop, s.x);
         lp.next_frame = frame_dt;
+        lp.t_window = lp.t_residual = -1;
         rc = write_frames(&s, p->out_dir, lp.frame++, err);
     }
     if (rc != DS_OK) {
@@ -380,18 +416,31 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
     }
     progress pr;
     progress_init(&pr, p->quiet, s.t, t_end);
+    /* the adaptive step (include/timestep.h) on a substrate; the free drop
+     * keeps the fixed stable step of explicit Heun */
+    int adaptive = p->dt <= 0 && substrate != SUBSTRATE_NONE;
     while (rc == DS_OK && s.t < t_end * (1 - 1e-12)) {
-        double dt = p->dt > 0 ? p->dt : droplet_sim_auto_dt(&s);
+        double dt_auto = droplet_sim_auto_dt(&s);
+        double dt = p->dt > 0 ? p->dt : dt_auto;
+        if (adaptive && lp.dtc.dt > 0)
+            dt = lp.dtc.dt;
         if (s.t + dt > t_end)
             dt = t_end - s.t;
         rc = droplet_sim_step(&s, dt, err);
+        /* a failed step is rolled back (src/integrator.c): retry smaller */
+        for (int k = 0; adaptive && rc == DS_ENUMERIC && k < DT_RETRIES; k++) {
+            dt *= 0.25;
+            lp.dtc.retries++;
+            *err = (ds_err){0};
+            rc = droplet_sim_step(&s, dt, err);
+        }
         if (rc != DS_OK)
             break;
         double vn_rms = 0, v_line = 0, lr = 0, lx = 0, ly = 0;
         shape_speeds(&s, w, &vn_rms, &v_line);
         line_geometry(&s, &lr, &lx, &ly);
         double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
-                               s.max_shape_speed, vn_rms, v_line, lr, lx, ly};
+                               s.max_shape_speed, vn_rms, v_line, lr, lx, ly, s.eqr.residual};
         rc = csv_table_add_row(series, row, err);
         /* redistribution steps change the discrete area at O(h^2), re-targeted
          * steps the volume: kept apart, the latter less the work p0 dV0 of
@@ -404,14 +453,36 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         if (!remeshed && de > lp.max_de)
             lp.max_de = de;
         lp.e_prev = s.energy;
+        if (substrate != SUBSTRATE_NONE) {
+            /* the step's control also under --dt (summary.json reports it);
+             * while the sheet is loaded or stretched, at most twice the
+             * automatic step: the protocol's clock, not the shape's */
+            double cap = s.t < fmax(t_settled, SHEET_LOAD_RAMP * (substrate == SUBSTRATE_SHEET))
+                             ? 2 * dt_auto
+                             : p->dt_max;
+            dt_step st = {s.t, dt, row[6], lr, s.max_shape_speed, mesh_min_edge(&s.drop, s.x),
+                          remeshed ? NAN : de - 1e-12 * fabs(s.energy), s.eqr.residual,
+                          s.remeshed_last};
+            dt_control_accepted(&lp.dtc, p->dt_control, &st, dt_auto, p->dt_tol, cap);
+        }
         progress_update(&pr, s.steps, s.t, s.energy, s.max_speed);
         if (rc == DS_OK && s.t >= lp.next_frame) {
             rc = write_frames(&s, p->out_dir, lp.frame++, err);
             lp.next_frame += frame_dt;
         }
-        if (rc == DS_OK && substrate != SUBSTRATE_NONE && at_equilibrium(series, t_settled, substrate == SUBSTRATE_RIGID)) {
-            converged = 1;
-            break;
+        if (rc == DS_OK && substrate != SUBSTRATE_NONE) {
+            /* both tests must hold; when each first held is reported, the
+             * speed window being the second opinion of this release */
+            int win = at_equilibrium(series, t_settled, substrate == SUBSTRATE_RIGID);
+            int res = residual_at_rest(series, t_settled);
+            if (win && !(lp.t_window >= 0))
+                lp.t_window = s.t;
+            if (res && !(lp.t_residual >= 0))
+                lp.t_residual = s.t;
+            if (win && res) {
+                converged = 1;
+                break;
+            }
         }
         if (rc == DS_OK && p->checkpoint_every > 0 && s.steps % p->checkpoint_every == 0) {
             lp.wall_before += omp_get_wtime() - wall0;

@@ -140,6 +140,29 @@ static void fit_decay(const droplet_sim *s, const csv_table *series, scene_summa
 /* Rate k of theta(t) - theta_final ~ exp(-k t): fit over the samples whose
  * deviation lies between 30 % and 3 % of the largest one (past the start-up,
  * above the noise of the final approach). */
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* smallest, largest and median step of the series (column "dt") */
+static void series_dt_stats(const csv_table *series, scene_summary *out)
+{
+    size_t n = series->nrow;
+    out->dt_min = out->dt_max = out->dt_median = NAN;
+    double *d = n ? malloc(sizeof(double) * n) : NULL;
+    if (!d)
+        return;
+    for (size_t r = 0; r < n; r++)
+        d[r] = csv_table_get(series, r, 5);
+    qsort(d, n, sizeof(double), cmp_double);
+    out->dt_min = d[0];
+    out->dt_max = d[n - 1];
+    out->dt_median = n % 2 ? d[n / 2] : 0.5 * (d[n / 2 - 1] + d[n / 2]);
+    free(d);
+}
+
 static double fit_relaxation(const csv_table *series)
 {
     size_t n = series->nrow;
@@ -171,6 +194,10 @@ void scene_measure(droplet_sim *s, const csv_table *series, scene_summary *out)
     const mesh *m = &s->drop;
     out->steps = s->steps;
     out->t_final = s->t;
+    series_dt_stats(series, out);
+    out->equilibrium_residual = s->eqr.residual;
+    out->residual_cap = s->eqr.cap_rms;
+    out->residual_line = s->eqr.line_rms;
     /* the free energy of the whole system, as series.csv and the dynamics
      * have it: droplet (surface energies) plus the sheet's elastic energy */
     out->energy_sheet = s->sheet ? s->sheet_energy : 0.0;

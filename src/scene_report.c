@@ -1,6 +1,7 @@
 /* scene_report.c -- the reports of a droplet scene (SPEC section 7):
  * summary.json, the console summary, footprint.csv and stress_profile.csv. */
 #include "scene.h"
+#include "timestep.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -23,6 +24,13 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     provenance_json(&j);
     out_json_int(&j, "drop_vertices", s->drop.nv);
     out_json_bool(&j, "converged", sum->converged);
+    if (p->protocol != PROTO_FREE_DROP) {
+        out_json_num(&j, "t_residual_test", sum->t_residual);
+        out_json_num(&j, "t_speed_window_test", sum->t_window);
+        out_json_num(&j, "equilibrium_residual", sum->equilibrium_residual);
+        out_json_num(&j, "equilibrium_residual_cap", sum->residual_cap);
+        out_json_num(&j, "equilibrium_residual_line", sum->residual_line);
+    }
     out_json_str(&j, "status", !failure                 ? "ok"
                                : failure->code == DS_EIO ? "I/O failure"
                                                          : "numerical failure");
@@ -30,6 +38,10 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
         out_json_str(&j, "error", failure->msg);
     out_json_int(&j, "steps", sum->steps);
     out_json_num(&j, "t_final", sum->t_final);
+    out_json_num(&j, "dt_min", sum->dt_min);
+    out_json_num(&j, "dt_max", sum->dt_max);
+    out_json_num(&j, "dt_median", sum->dt_median);
+    out_json_int(&j, "dt_retries", sum->dt_retries);
     out_json_num(&j, "wall_s", sum->wall_s);
     out_json_num(&j, "time_per_step_s", sum->steps ? sum->wall_s / sum->steps : NAN);
     out_json_int(&j, "dense_n", sum->dense_n);
@@ -75,7 +87,9 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_num(&j, "max_energy_increase_remesh", sum->max_energy_increase_remesh);
     out_json_num(&j, "min_angle_deg", sum->min_angle_deg);
     if (p->protocol != PROTO_FREE_DROP)
-        out_json_num(&j, "relax_rate", sum->relax_rate);
+        /* the adaptive end-state step does not follow the path (include/timestep.h) */
+        out_json_num(&j, "relax_rate",
+                     p->dt > 0 || p->dt_control == DT_CONTROL_TRAJECTORY ? sum->relax_rate : NAN);
     if (p->protocol == PROTO_FREE_DROP) {
         out_json_num(&j, "decay_rate", sum->decay_rate);
         out_json_num(&j, "decay_rate_theory", sum->decay_rate_theory);

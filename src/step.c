@@ -40,7 +40,8 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
     s->xold = malloc(sizeof(double) * n);
     s->u1 = malloc(sizeof(double) * n);
     s->u_good = calloc(n, sizeof(double));
-    if (!s->x || !s->X || !s->Y || !s->Cd || !s->D || !s->F || !s->work || !s->u || !s->ghat ||
+    s->eq_work = malloc(sizeof(double) * 4 * (size_t)nv);
+    if (!s->eq_work || !s->x || !s->X || !s->Y || !s->Cd || !s->D || !s->F || !s->work || !s->u || !s->ghat ||
         !s->lambda || !s->R || !s->xold || !s->u1 || !s->u_good) {
         droplet_sim_free(s);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory for a droplet of %d vertices", nv);
@@ -119,6 +120,7 @@ void droplet_sim_free(droplet_sim *s)
     free(s->xold);
     free(s->u1);
     free(s->u_good);
+    free(s->eq_work);
     capillary_stiffness_free(&s->Lcap);
     sheet_solver_free(&s->solver);
     if (s->sheet) {
@@ -227,6 +229,8 @@ int droplet_sim_velocities(droplet_sim *s, double dt, ds_err *err)
                            s->work, s->D);
     }
     mesh_volume_gradient(m, s->x, s->ghat);
+    if (s->substrate != SUBSTRATE_NONE)
+        equilibrium_residual(m, s->x, s->F, s->ghat, s->nu_cl, s->l_cl, s->eq_work, &s->eqr);
     DS_TRY(build_constraints(s, err));
     /* deflation direction: the volume gradient (first constraint), unit */
     double g2 = 0;
