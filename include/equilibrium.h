@@ -13,7 +13,10 @@
  *   f_i = n_i . (F_i - p grad_i V) / A_i,      i on the cap,
  *   g_k = nu_k . (F_k - p grad_k V) / l_k,     k on the contact line,
  *
- * with p the least-squares pressure of the cap (min sum A_i f_i^2).  On the
+ * with p the least-squares pressure of the cap (min sum A_i f_i^2).  The
+ * residual is the larger of the cap's rms relative to p (a relative error
+ * of the curvature) and the line's rms (in gamma; an angle error
+ * g / sin(theta) rad).  On the
  * rigid plane g_k -> cos(theta_k) - cos(theta_eq) (Young's unbalanced force).
  * The sheet's own balance is its Newton's (src/sheet_relax.c), converged in
  * every step to its tolerance. */
@@ -28,7 +31,7 @@ typedef struct eq_residual {
     double line_rms;  /* length-weighted rms of g_k over the contact line */
     double line_max;  /* largest |g_k| */
     double pressure;  /* least-squares p of the cap */
-    double residual;  /* max(cap_rms, line_rms): equilibrium_residual */
+    double residual;  /* max(cap_rms / |p|, line_rms): equilibrium_residual */
 } eq_residual;
 
 /* The residual at positions x.  F: the capillary force there (3 nv), gV the

@@ -71,6 +71,7 @@ typedef struct dt_control {
     int retries;          /* failed steps retried smaller, over the run */
     int estimates;        /* accepted steps with an error estimate */
     double res_prev;      /* end: the residual of the step before */
+    double finish;        /* cap of the equilibrium finish (src/protocol.c; 0: none) */
     int nhist;            /* valid entries of the history (<= 3) */
     double th[3], qt[3][2]; /* t, (theta in rad, r) of the last accepted states */
 } dt_control;

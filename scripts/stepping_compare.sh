@@ -8,11 +8,14 @@
 # coarse clamped default only.
 #   make stepping-compare BASE=/path/to/old/bin/dropsheet
 set -u
+NEW_ARGS=${NEW_ARGS:-}  # e.g. --model 3d once auto chooses the axisymmetric model
 bin=${DROPSHEET:-./bin/dropsheet}
 base=${BASE:?BASE=path of the fixed-step reference binary}
 out=results/stepping
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# the reference runs are kept (OLD_CACHE) and not repeated: the old code does not change
+old=${OLD_CACHE:-results/stepping/old}
 mkdir -p "$out"
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+a-z]*\).*/\1/p" "$2" | head -1; }
 keys="converged steps t_final wall_s h_l h_u contact_radius theta_l_deg theta_u_deg theta_micro_deg energy"
@@ -21,9 +24,13 @@ for k in $keys; do hdr="$hdr,${k}_old,${k}_new"; done
 echo "$hdr,dt_median_new,equilibrium_residual_new,t_residual_test_new,t_speed_window_test_new" > "$out/compare.csv.tmp"
 run() { # name options...
   name=$1; shift
-  "$base" run "$@" --quiet --out "$tmp/old_$name" 2> "$tmp/err_old" || true
-  "$bin" run "$@" --quiet --out "$tmp/new_$name" 2> "$tmp/err_new" || true
-  so="$tmp/old_$name/summary.json" sn="$tmp/new_$name/summary.json"
+  mkdir -p "$old/$name"
+  if [ ! -f "$old/$name/summary.json" ]; then
+    "$base" run "$@" --quiet --out "$tmp/old_$name" 2> "$tmp/err_old"
+    cp "$tmp/old_$name/summary.json" "$old/$name/summary.json"
+  fi
+  "$bin" run "$@" $NEW_ARGS --quiet --out "$tmp/new_$name" 2> "$tmp/err_new" || true
+  so="$old/$name/summary.json" sn="$tmp/new_$name/summary.json"
   line="$name"
   for k in $keys; do line="$line,$(num $k $so),$(num $k $sn)"; done
   echo "$line,$(num dt_median $sn),$(num equilibrium_residual $sn),$(num t_residual_test $sn),$(num t_speed_window_test $sn)" >> "$out/compare.csv.tmp"

@@ -44,5 +44,5 @@ void equilibrium_residual(const mesh *m, const double *x, const double *F, const
     r->cap_max = fmx;
     r->line_rms = len > 0 ? sqrt(sl / len) : 0;
     r->line_max = gmx;
-    r->residual = fmax(r->cap_rms, r->line_rms);
+    r->residual = fmax(p != 0 ? r->cap_rms / fabs(p) : r->cap_rms, r->line_rms);
 }

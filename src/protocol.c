@@ -58,12 +58,16 @@
 #define EQ_DENERGY 1e-4
 #define EQ_WINDOW 0.1
 #define EQ_HOLD 0.2
-/* Residual of the certified test: on the coarse meshes the BEM's steady
- * tangential currents leave 1e-4 .. 9e-4 at rest (rigid 75 deg, dt 0.002
- * .. 0.05; clamped 90 deg 6e-4), and a line residual g is an angle error
- * g / sin(theta) rad: 1e-3 is 0.06 deg at 90 deg, a cap residual 1e-3 a
- * curvature error of 6e-4 relative (Laplace pressure ~1.7). */
-#define EQ_RESIDUAL 1e-3
+/* Residual of the certified test (include/equilibrium.h: the cap's relative
+ * to the pressure, the line's in gamma).  It does not go to zero at rest on
+ * a mesh: the BEM's steady tangential currents leave a floor, which the
+ * semi-implicit term dt L u raises with the step (rigid 75 deg, coarse:
+ * cap 2e-4 at dt 0.002, 9e-4 at dt 0.05, i.e. 1e-4 .. 5e-4 of p; 135 deg:
+ * 1.2e-3 of p, line 1.6e-3).  2e-3 is above the coarse floors and well
+ * inside the coarse mesh's accuracy: a line residual g is an angle error
+ * g / sin(theta), 0.11 deg at 90 deg, 0.16 deg at 135, against the +-2 deg
+ * of tests/rigid_caps.sh; a cap residual a curvature error of 2e-3. */
+#define EQ_RESIDUAL 2e-3
 #define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
 #define FRAME_SPAN 5.0
 
@@ -71,8 +75,10 @@
 static const char *series_cols[] = {"t",  "energy",     "volume",          "max_speed",
                                     "pressure", "dt", "observable", "max_normal_speed",
                                     "rms_normal_speed", "line_speed", "line_radius",
-                                    "line_cx", "line_cy", "equilibrium_residual"};
-enum { NSERIES = 14, COL_T = 0, COL_E = 1, COL_DT = 5, COL_RMS = 8, COL_LR = 10, COL_RES = 13 };
+                                    "line_cx", "line_cy", "equilibrium_residual",
+                                    "redistributed"};
+enum { NSERIES = 15, COL_T = 0, COL_E = 1, COL_DT = 5, COL_RMS = 8, COL_LR = 10, COL_RES = 13,
+       COL_REDIST = 14 };
 
 /* The sheet with its Cauchy stress (cell data) and vertical displacement
  * (point data); name "sheet_NNNN.vtu". */
@@ -296,7 +302,10 @@ static int at_equilibrium(const csv_table *t, double t_settled, int neutral_drif
  * cap, gamma on the line) at every step of the last EQ_HOLD, after the
  * protocol's stretching.  Held over EQ_HOLD for the same reason as the
  * window test: a flow that passes close to a saddle has a small residual
- * there, which grows again as it leaves. */
+ * there, which grows again as it leaves.  The states just redistributed are
+ * left out: at 135 deg (coarse) the mesh's limit cycle of redistributions
+ * (every ~8 steps, docs/model.md section 7) puts the residual at 3.8e-3 for
+ * one step each time, against 1.2e-3 between them. */
 static int residual_at_rest(const csv_table *t, double t_settled)
 {
     if (t->nrow < 2)
@@ -305,11 +314,16 @@ static int residual_at_rest(const csv_table *t, double t_settled)
     double t1 = csv_table_get(t, last, COL_T);
     if (t1 - EQ_HOLD < t_settled)
         return 0;
+    int checked = 0;
     for (size_t j = last;; j--) {
-        if (!(csv_table_get(t, j, COL_RES) < EQ_RESIDUAL))
+        /* a row's residual is that of the state the step started from: after
+         * a redistribution, of the redistributed mesh, not of the flow */
+        int redistributed = j > 0 && csv_table_get(t, j - 1, COL_REDIST) != 0;
+        if (!redistributed && !(csv_table_get(t, j, COL_RES) < EQ_RESIDUAL))
             return 0;
+        checked += !redistributed;
         if (csv_table_get(t, j, COL_T) <= t1 - EQ_HOLD)
-            return 1;
+            return checked >= 3; /* not by default: a span of redistributions only */
         if (j == 0)
             return 0;
     }
@@ -440,7 +454,8 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         shape_speeds(&s, w, &vn_rms, &v_line);
         line_geometry(&s, &lr, &lx, &ly);
         double row[NSERIES] = {s.t, s.energy, s.volume, s.max_speed, s.pressure, dt, observable(&s),
-                               s.max_shape_speed, vn_rms, v_line, lr, lx, ly, s.eqr.residual};
+                               s.max_shape_speed, vn_rms, v_line, lr, lx, ly, s.eqr.residual,
+                               (double)s.remeshed_last};
         rc = csv_table_add_row(series, row, err);
         /* redistribution steps change the discrete area at O(h^2), re-targeted
          * steps the volume: kept apart, the latter less the work p0 dV0 of
@@ -483,6 +498,19 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
                 converged = 1;
                 break;
             }
+            /* the finish: the shape is at rest by the speed window but the
+             * residual is not certified.  The semi-implicit term's share of
+             * the residual at rest scales with dt (EQ_RESIDUAL above), so
+             * from here the step is capped and the cap halved at every such
+             * step, down to the automatic fixed step; it is lifted again
+             * only if the state starts to move (residual 10x the test's) */
+            if (adaptive && win && !res)
+                lp.dtc.finish = fmax(0.5 * (lp.dtc.finish > 0 ? lp.dtc.finish : dt),
+                                     droplet_sim_auto_dt(&s));
+            if (s.eqr.residual > 10 * EQ_RESIDUAL)
+                lp.dtc.finish = 0;
+            if (lp.dtc.finish > 0)
+                lp.dtc.dt = fmin(lp.dtc.dt, lp.dtc.finish);
         }
         if (rc == DS_OK && p->checkpoint_every > 0 && s.steps % p->checkpoint_every == 0) {
             lp.wall_before += omp_get_wtime() - wall0;

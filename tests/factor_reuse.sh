@@ -73,9 +73,11 @@ done
 # plane's reusing solves need ~7, so most solves must reuse.  (With the
 # default --lu mixed a fresh solve costs ~6 and the coarse sheet scenes above
 # rightly factor every solve; the old test's rigid "more reuses than fresh"
-# claim moved here.)
-run rigid_double_fresh --protocol rigid --theta-eq 60 --t-end 0.1 --lu double --factor fresh
-run rigid_double --protocol rigid --theta-eq 60 --t-end 0.1 --lu double
+# claim moved here.)  At the fixed step of the old default (0.0045): the
+# adaptive step covers t = 0.1 in 6 steps whose matrices change too much for
+# reuse to pay, which the cost model rightly sees.
+run rigid_double_fresh --protocol rigid --theta-eq 60 --t-end 0.1 --dt 0.0045 --lu double --factor fresh
+run rigid_double --protocol rigid --theta-eq 60 --t-end 0.1 --dt 0.0045 --lu double
 compare factor_reuse_rigid_double_reuses "$tmp/rigid_double_fresh/summary.json" \
   "$tmp/rigid_double/summary.json" reuses
 # the mixed path, and its fallback forced inside a run

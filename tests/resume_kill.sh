@@ -12,7 +12,9 @@ bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 pid=
 trap '[ -n "$pid" ] && kill -9 $pid 2>/dev/null; rm -rf "$tmp"' EXIT
-args="run --protocol rigid --theta-eq 60 --mesh coarse --t-end 0.15 --threads 1 --quiet"
+# t_end 0.8: ~20 adaptive steps (include/timestep.h), the adaptive step's state
+# in the checkpoint, and time to kill the run between checkpoints
+args="run --protocol rigid --theta-eq 60 --mesh coarse --t-end 0.8 --threads 1 --quiet"
 "$bin" $args --out "$tmp/run" || echo "FAIL resume_reference_run: exit status $?"
 mv "$tmp/run" "$tmp/ref"
 
