@@ -88,4 +88,8 @@ double ax_bem_volume(const ax_bem *b, const double *x, double *grad);
 void ax_bem_element_point(const ax_bem *b, const double *x, int e, double tau, double pos[2],
                           double tan[2]);
 
+/* The cubic coefficients of every element for the nodes x:
+ * k[(2 e + comp) * 4 + m] multiplies tau^m (comp 0 = r, 1 = z); 8 nel values. */
+void ax_bem_element_coeffs(const ax_bem *b, const double *x, double *k);
+
 #endif

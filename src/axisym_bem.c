@@ -21,22 +21,6 @@
 
 static double cross2(const double a[2], const double b[2]) { return a[0] * b[1] - a[1] * b[0]; }
 
-/* the element's cubic coefficients k[e][comp][m] for the nodes x */
-static void element_coeffs(const ax_bem *b, const double *x, double *k)
-{
-    int nn = b->nn;
-    for (int e = 0; e < b->nel; e++)
-        for (int a = 0; a < 2; a++) {
-            const double *c = (a ? b->cz : b->cr) + (size_t)e * 4 * nn;
-            for (int m = 0; m < 4; m++) {
-                double s = 0;
-                for (int j = 0; j < nn; j++)
-                    s += c[m * nn + j] * x[2 * j + a];
-                k[(e * 2 + a) * 4 + m] = s;
-            }
-        }
-}
-
 static int is_axis_node(const ax_bem *b, int i)
 {
     for (int p = 0; p < b->npiece; p++) {
@@ -121,7 +105,7 @@ int ax_bem_assemble(const ax_bem *b, const double *x, double *X, double *CY, ds_
     }
     double *AY = AX + 2 * an; /* AX[bb*an + row*nq + q], AY likewise */
     ax_points_eval(b, x, &p);
-    element_coeffs(b, x, k);
+    ax_bem_element_coeffs(b, x, k);
     memset(X, 0, sizeof(double) * (size_t)n2 * n2);
     memset(CY, 0, sizeof(double) * (size_t)n2 * n2);
     const double sx = 1.0 / (8 * M_PI * b->eta), sy = 1.0 / (8 * M_PI);

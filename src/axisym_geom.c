@@ -320,3 +320,14 @@ double ax_bem_volume(const ax_bem *b, const double *x, double *grad)
     ax_points_free(&p);
     return V;
 }
+
+void ax_bem_element_coeffs(const ax_bem *b, const double *x, double *k)
+{
+    int nn = b->nn;
+    for (int e = 0; e < b->nel; e++)
+        for (int a = 0; a < 2; a++) {
+            const double *c = (a ? b->cz : b->cr) + (size_t)e * 4 * nn;
+            for (int m = 0; m < 4; m++)
+                k[(e * 2 + a) * 4 + m] = dotx(c + m * nn, x, nn, a);
+        }
+}
