@@ -32,11 +32,16 @@ enum { AX_END_AXIS = 0, AX_END_FREE = 1 };
 
 /* Quadrature: AX_GAUSS points per element; on the two elements next to a
  * collocation node AX_GRADE_LEVELS geometric levels (ratio AX_GRADE_RATIO)
- * of AX_GRADE_POINTS points each toward the node. */
+ * toward the node, AX_GRADE_POINTS points on the outermost, one fewer on
+ * each next one (at least AX_GRADE_MIN).  Chosen by the study in
+ * docs/axisym_bem.md (operator entries to ~1e-13 of the largest). */
 #define AX_GAUSS 10
-#define AX_GRADE_LEVELS 12
+#define AX_GRADE_LEVELS 6
 #define AX_GRADE_RATIO 0.15
-#define AX_GRADE_POINTS 8
+#define AX_GRADE_POINTS 12
+#define AX_GRADE_MIN 4
+#define AX_GRADE_MAX 32        /* most points ax_bem_set_grading accepts */
+#define AX_GRADE_MAX_LEVELS 14 /* 0.15^14 = 3e-12: deeper, the kernels' k'^4 underflow */
 
 typedef struct ax_bem {
     int nn, nel, npiece;
@@ -48,7 +53,7 @@ typedef struct ax_bem {
     double *qt, *qw;        /* their tau and weight */
     double *Sr, *Sz;        /* nq x nn: basis values of the r and z splines */
     double *Tr, *Tz;        /* nq x nn: basis derivatives d/dtau */
-    int ngr;                /* graded rule on [0,1], singular at 0 */
+    int ngr;                /* graded rule on [0,1], singular at 0: (levels + 1) x points */
     double *grx, *grw;
     double eta;
     int subtract;           /* single-layer log subtraction on self elements (default 1) */
@@ -59,6 +64,10 @@ typedef struct ax_bem {
 int ax_bem_init(ax_bem *b, int npiece, const int *ne, const int (*ends)[2], double eta,
                 ds_err *err);
 void ax_bem_free(ax_bem *b);
+
+/* Replace the graded rule by one of `levels` levels of `points` points
+ * (1..AX_GRADE_MAX each; for convergence studies). */
+int ax_bem_set_grading(ax_bem *b, int levels, int points, ds_err *err);
 
 /* Geometry at the regular points: r, z, r', z', J = |x'|, outward normal. */
 typedef struct ax_points {

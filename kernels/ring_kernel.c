@@ -48,12 +48,16 @@ static void moments_trapezoid(double k2, double C[3][4])
     for (int m = 0; m < 3; m++)
         for (int n = 0; n < 4; n++)
             C[m][n] = 0.0;
+    /* sin^2(j pi / (2 RING_NTRAP)), j = 0..RING_NTRAP */
+    static const double s2[RING_NTRAP + 1] = {
+        0, 0.024471741852423214, 0.095491502812526274, 0.2061073738537634,
+        0.34549150281252627, 0.49999999999999989, 0.65450849718747373, 0.79389262614623646,
+        0.90450849718747361, 0.97552825814757682, 1};
     const double h = 0.5 * RK_PI / RING_NTRAP;
     for (int j = 0; j <= RING_NTRAP; j++) {
         double wj = (j == 0 || j == RING_NTRAP) ? 0.5 * h : h;
-        double sn = sin(j * h), cs = cos(j * h);
-        double c2 = cs * cs;
-        double d1 = 1.0 / sqrt(1.0 - k2 * sn * sn), d2 = d1 * d1;
+        double c2 = 1.0 - s2[j];
+        double d1 = 1.0 / sqrt(1.0 - k2 * s2[j]), d2 = d1 * d1;
         double dm[3] = {d1, d1 * d2, d1 * d2 * d2};
         for (int m = 0; m < 3; m++) {
             double t = wj * dm[m];

@@ -36,7 +36,7 @@
 /* k^2 below which the moments come from the trapezoidal rule; points of that
  * rule per quarter period (error ~ exp(-4 RING_NTRAP acosh(1/k)) < 1e-16). */
 #define RING_KSPLIT 0.5
-#define RING_NTRAP 10
+#define RING_NTRAP 10 /* the table of sin^2 in ring_kernel.c has RING_NTRAP + 1 entries */
 
 typedef struct ring_geom {
     double r0;       /* target radius (>= 0) */

@@ -236,7 +236,7 @@ int ax_drop_velocity(ax_drop *d, const double *x, ds_err *err)
     if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, nt, 1, d->K, nt, d->piv, d->F, 1) != 0)
         return DS_FAIL(err, DS_ENUMERIC, "enhanced system singular (%d unknowns)", nt);
     memcpy(d->u, d->F, sizeof(double) * (size_t)n2);
-    d->pressure = d->F[n2];
+    d->pressure = -d->F[n2]; /* the force is F - G Lambda: Lambda_0 = -p */
     for (int k = 0; k < n2; k++)
         if (!isfinite(d->u[k]))
             return DS_FAIL(err, DS_ENUMERIC, "non-finite velocity at node %d", k / 2);

@@ -93,21 +93,35 @@ static int piece_coeffs(const ax_bem *b, int p, int odd, double *c)
     return 0;
 }
 
-/* graded Gauss rule on [0,1] toward 0: levels [s^(k+1), s^k] and [0, s^L] */
-static void graded_rule(double *x, double *w)
+/* Graded Gauss rule on [0,1] toward 0: levels [s^(l+1), s^l], l < levels,
+ * and [0, s^levels].  Level l has max(AX_GRADE_MIN, points - l) points: every
+ * level sees the singularity at the same relative distance, so the same
+ * relative Gauss error, while its share of the integral falls like s^l. */
+static int graded_rule(int levels, int points, double *x, double *w)
 {
-    double gx[AX_GRADE_POINTS], gw[AX_GRADE_POINTS];
-    gauss_legendre01(AX_GRADE_POINTS, gx, gw);
+    double gx[AX_GRADE_MAX], gw[AX_GRADE_MAX];
     double hi = 1.0;
     int k = 0;
-    for (int l = 0; l <= AX_GRADE_LEVELS; l++) {
-        double lo = l == AX_GRADE_LEVELS ? 0.0 : hi * AX_GRADE_RATIO;
-        for (int q = 0; q < AX_GRADE_POINTS; q++, k++) {
+    for (int l = 0; l <= levels; l++) {
+        double lo = l == levels ? 0.0 : hi * AX_GRADE_RATIO;
+        int np = points - l > AX_GRADE_MIN ? points - l : AX_GRADE_MIN;
+        gauss_legendre01(np, gx, gw);
+        for (int q = 0; q < np; q++, k++) {
             x[k] = lo + (hi - lo) * gx[q];
             w[k] = (hi - lo) * gw[q];
         }
         hi = lo;
     }
+    return k;
+}
+
+int ax_bem_set_grading(ax_bem *b, int levels, int points, ds_err *err)
+{
+    if (levels < 1 || levels > AX_GRADE_MAX_LEVELS || points < AX_GRADE_MIN || points > AX_GRADE_MAX)
+        return DS_FAIL(err, DS_EINPUT, "graded rule of %d levels x %d points (levels 1..%d, points %d..%d)",
+                       levels, points, AX_GRADE_MAX_LEVELS, AX_GRADE_MIN, AX_GRADE_MAX);
+    b->ngr = graded_rule(levels, points, b->grx, b->grw);
+    return DS_OK;
 }
 
 int ax_bem_init(ax_bem *b, int npiece, const int *ne, const int (*ends)[2], double eta,
@@ -133,7 +147,6 @@ int ax_bem_init(ax_bem *b, int npiece, const int *ne, const int (*ends)[2], doub
     b->nn = first + 1;
     int nn = b->nn, nel = b->nel;
     b->nq = nel * AX_GAUSS;
-    b->ngr = (AX_GRADE_LEVELS + 1) * AX_GRADE_POINTS;
     size_t cs = (size_t)nel * 4 * nn, qs = (size_t)b->nq * nn;
     b->el_node0 = malloc(sizeof(int) * (size_t)nel);
     b->el_piece = malloc(sizeof(int) * (size_t)nel);
@@ -145,8 +158,8 @@ int ax_bem_init(ax_bem *b, int npiece, const int *ne, const int (*ends)[2], doub
     b->Sz = malloc(sizeof(double) * qs);
     b->Tr = malloc(sizeof(double) * qs);
     b->Tz = malloc(sizeof(double) * qs);
-    b->grx = malloc(sizeof(double) * (size_t)b->ngr);
-    b->grw = malloc(sizeof(double) * (size_t)b->ngr);
+    b->grx = malloc(sizeof(double) * (AX_GRADE_MAX_LEVELS + 1) * AX_GRADE_MAX);
+    b->grw = malloc(sizeof(double) * (AX_GRADE_MAX_LEVELS + 1) * AX_GRADE_MAX);
     if (!b->el_node0 || !b->el_piece || !b->cr || !b->cz || !b->qt || !b->qw || !b->Sr ||
         !b->Sz || !b->Tr || !b->Tz || !b->grx || !b->grw) {
         ax_bem_free(b);
@@ -181,7 +194,7 @@ int ax_bem_init(ax_bem *b, int npiece, const int *ne, const int (*ends)[2], doub
                 b->Tz[(size_t)q * nn + j] = cz[nn + j] + t * (2 * cz[2 * nn + j] + 3 * t * cz[3 * nn + j]);
             }
         }
-    graded_rule(b->grx, b->grw);
+    b->ngr = graded_rule(AX_GRADE_LEVELS, AX_GRADE_POINTS, b->grx, b->grw);
     return DS_OK;
 }
 
