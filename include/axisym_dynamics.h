@@ -23,6 +23,10 @@
 
 enum { AX_SCENE_FREE_DROP = 1, AX_SCENE_RIGID = 2 };
 
+/* the nodes are redistributed when the longest element of the cap (or the
+ * base) exceeds the shortest by this factor */
+#define AX_REDIST_RATIO 1.2
+
 typedef struct ax_drop {
     int scene;
     ax_bem b;
@@ -34,6 +38,7 @@ typedef struct ax_drop {
     double *x, *u;         /* nodes, velocities (2 nn) */
     double pressure;       /* volume multiplier of the last solve */
     double theta;          /* contact angle of the last solve (plane) */
+    int n_redist;          /* steps that redistributed the nodes */
     /* work */
     double *X, *CY, *Mass, *Mb, *K, *F, *G;
     int *piv;
@@ -56,10 +61,11 @@ double ax_drop_volume(const ax_drop *d, const double *x);
 /* Velocities d->u at the nodes x (d->x if NULL): one enhanced solve. */
 int ax_drop_velocity(ax_drop *d, const double *x, ds_err *err);
 
-/* One Heun step of length dt, then the constraints restored exactly (base on
- * z = 0, volume by Newton along the volume gradient of the cap's free
- * nodes) and the nodes redistributed to equal arc length (the base's to
- * equal spacing). */
+/* One Heun step of length dt, then the nodes redistributed to equal arc
+ * length (the base's to equal spacing) if their spacing has degraded past
+ * AX_REDIST_RATIO, and the volume restored exactly by Newton along the
+ * volume gradient of the cap's free nodes (the base stays on z = 0: u_z = 0
+ * there is a constraint). */
 int ax_drop_step(ax_drop *d, double dt, ds_err *err);
 
 /* The explicit step 0.5 eta h_min (h_min the shortest element's arc length):

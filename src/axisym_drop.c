@@ -295,18 +295,42 @@ static int redistribute_piece(ax_drop *d, int e0, int e1, ds_err *err)
     return DS_OK;
 }
 
+/* largest over smallest element arc length of the elements [e0, e1) */
+static double spacing_ratio(const ax_drop *d, const double *k, int e0, int e1)
+{
+    double lo = INFINITY, hi = 0;
+    for (int e = e0; e < e1; e++) {
+        double s = arc(k, e, 1.0);
+        lo = fmin(lo, s), hi = fmax(hi, s);
+    }
+    return hi / lo;
+}
+
+/* Redistribution only when the spacing has degraded (AX_REDIST_RATIO): each
+ * one moves the curve by its interpolation error, O(h^4), which summed over
+ * every step would bias a small mode's decay (free drop, A = 1e-3, 32
+ * elements: -6.7e-4 with a redistribution per step). */
 static int restore_and_redistribute(ax_drop *d, ds_err *err)
 {
     int n2 = d->n2;
-    if (d->scene == AX_SCENE_RIGID) { /* the base: on z = 0, equally spaced */
+    double *k = malloc(sizeof(double) * 8 * (size_t)d->b.nel);
+    if (!k)
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    ax_bem_element_coeffs(&d->b, d->x, k);
+    int cap = spacing_ratio(d, k, 0, d->ncap_el) > AX_REDIST_RATIO;
+    int base = d->scene == AX_SCENE_RIGID && spacing_ratio(d, k, d->ncap_el, d->b.nel) > AX_REDIST_RATIO;
+    free(k);
+    if (base) { /* the base: on z = 0, equally spaced */
         int nb = d->nn - 1 - d->cl;
         double a = d->x[2 * d->cl];
-        for (int k = 0; k <= nb; k++) {
-            d->x[2 * (d->cl + k)] = a * (1.0 - (double)k / nb);
-            d->x[2 * (d->cl + k) + 1] = 0.0;
+        for (int j = 0; j <= nb; j++) {
+            d->x[2 * (d->cl + j)] = a * (1.0 - (double)j / nb);
+            d->x[2 * (d->cl + j) + 1] = 0.0;
         }
     }
-    DS_TRY(redistribute_piece(d, 0, d->ncap_el, err));
+    if (cap)
+        DS_TRY(redistribute_piece(d, 0, d->ncap_el, err));
+    d->n_redist += cap || base;
     /* the volume, by Newton along its gradient on the cap's free nodes */
     int last = d->scene == AX_SCENE_RIGID ? 2 * d->cl : n2;
     for (int it = 0; it < 4; it++) {
