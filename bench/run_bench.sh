@@ -29,6 +29,15 @@ for mesh in drop_coarse drop_fine; do
   done
 done
 
+# ---- ring kernels and the axisymmetric operators (kernels/ring_kernel.c,
+# src/axisym_bem.c; docs/axisym_bem.md): ns per kernel evaluation (tuned and
+# twin), seconds per assembly and per enhanced solve at 32/64/128 elements
+for thr in 1 2; do
+  OMP_NUM_THREADS=$thr "$build/bench/bench_ring_kernel" 5 > "$out/ring_kernel_${thr}t.json.tmp"
+  mv "$out/ring_kernel_${thr}t.json.tmp" "$out/ring_kernel_${thr}t.json"
+  echo "ring kernel ${thr}t: $(cat "$out/ring_kernel_${thr}t.json")"
+done
+
 # ---- time per step of the dynamics (src/step.c), with its breakdown ----
 DROPSHEET=./bin/dropsheet sh bench/bench_step.sh
 
