@@ -94,7 +94,8 @@ typedef struct ax_run_result {
 
 /* The entry point for --model axisym: run the scene (AX_SCENE_FREE_DROP:
  * p->mode_l, p->amplitude; AX_SCENE_RIGID: p->theta_eq_deg) with n elements
- * on the cap or the whole meridian (0: 48), until p->t_end (0: scene default),
+ * on the cap or the whole meridian (0: 16 on the cap, half as many on the base; 32
+ * on the free drop), until p->t_end (0: scene default),
  * step p->dt (0: ax_drop_auto_dt); write out_dir/series.csv (t, energy,
  * volume, max_speed, pressure, dt, observable, line_radius; observable the
  * P_l amplitude or the contact angle in degrees) if out_dir is non-NULL;

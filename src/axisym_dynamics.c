@@ -117,7 +117,7 @@ int axisym_dynamics_run(const ds_params *p, int scene, int n, const char *out_di
 {
     memset(res, 0, sizeof *res);
     if (n <= 0)
-        n = 48;
+        n = scene == AX_SCENE_RIGID ? 16 : 32;
     ax_drop d;
     int l = p->mode_l >= 2 ? p->mode_l : 2;
     if (scene == AX_SCENE_FREE_DROP)

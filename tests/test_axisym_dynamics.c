@@ -5,7 +5,8 @@
  *   - the same rate fitted from a time series (Heun steps);
  *   - on the rigid plane, steps that descend in energy, keep the volume and
  *     the base, and move the contact angle toward theta_eq;
- *   - (DS_VALIDATE) the contact-angle relaxation rate relax_rate at 75 deg. */
+ *   - (DS_VALIDATE) the contact-angle relaxation rate relax_rate at 75 and 60
+ *     deg against the bound of the contact-line friction alone. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -84,23 +85,72 @@ static void rigid_plane_steps(void)
     ax_drop_free(&d);
 }
 
-static void rigid_relax_rate(void)
+/* The quasi-static spherical cap with the contact-line friction as its only
+ * dissipation: 2 pi a M(theta) da/dt = -dE/da = -2 pi a (cos theta - cos theta_eq),
+ * theta(a) at the fixed volume 2 pi/3; fitted like the model (3 % .. 30 % of
+ * the angle's deviation).  The Stokes flow inside only adds dissipation, so
+ * the model's relax_rate must lie below this rate (the linear theory
+ * 9 (2 + cos th)(th - sin th cos th)/(2 a) sits below both: the fit window
+ * is not yet linear). */
+static double cap_theta(double a)
+{
+    double lo = 1e-6, hi = M_PI - 1e-6, V = 2 * M_PI / 3;
+    for (int it = 0; it < 100; it++) {
+        double th = 0.5 * (lo + hi), c = cos(th), s = sin(th);
+        if (M_PI * a * a * a * (2 - 3 * c + c * c * c) / (3 * s * s * s) > V)
+            hi = th;
+        else
+            lo = th;
+    }
+    return 0.5 * (lo + hi);
+}
+
+static double cap_rate(double a, double ce, double eta_l)
+{
+    double th = cap_theta(a), s = sin(th);
+    return -(cos(th) - ce) * (th - s * cos(th)) / (2 * eta_l * s * s);
+}
+
+static double line_only_rate(double theta_eq_deg, double t_end, double eta_l)
+{
+    int n = (int)(t_end / 1e-4);
+    double *t = malloc(sizeof(double) * 2 * n), *o = t + n, ce = cos(theta_eq_deg * M_PI / 180);
+    double a = 1, dt = 1e-4, dmax = 0;
+    for (int k = 0; k < n; k++) { /* Heun */
+        t[k] = k * dt, o[k] = cap_theta(a);
+        double k1 = cap_rate(a, ce, eta_l), k2 = cap_rate(a + dt * k1, ce, eta_l);
+        a += 0.5 * dt * (k1 + k2);
+    }
+    int m = 0;
+    for (int k = 0; k < n; k++)
+        dmax = fmax(dmax, fabs(o[k] - o[n - 1]));
+    for (int k = 0; k < n; k++) {
+        double d = fabs(o[k] - o[n - 1]);
+        if (d > 0.03 * dmax && d < 0.3 * dmax)
+            t[m] = t[k], o[m++] = d;
+    }
+    double r = fit_exponential_rate(m, t, o, NULL);
+    free(t);
+    return r;
+}
+
+static void rigid_relax_rate(double theta_eq, double t_end, double rate_3d)
 {
     ds_params p;
     params_defaults(&p);
-    p.theta_eq_deg = 75;
-    p.t_end = 1.0;
+    p.theta_eq_deg = theta_eq;
+    p.t_end = t_end;
     p.dt = 2.5e-4;
     ax_run_result r;
     ds_err err = {0};
     int rc = axisym_dynamics_run(&p, AX_SCENE_RIGID, 16, NULL, &r, &err);
-    /* the 3D coarse model's dt -> 0 limit ~9.7 (docs/axisym_bem.md: the
-     * models differ in the contact line's bulk dissipation; no tolerance
-     * from theory yet, so this checks only that the rate is measured) */
-    check(rc == DS_OK && isfinite(r.rate) && r.rate > 0, "rigid_plane_relax_rate_75",
-          "16 + 8 elements, dt 2.5e-4, t = %.2f: relax_rate %.4f (3D coarse dt -> 0: ~9.7), "
-          "theta %.4f deg, contact radius %.6f %s",
-          r.t_final, r.rate, r.theta_deg, r.contact_radius, err.msg);
+    double bound = line_only_rate(theta_eq, t_end, p.eta * p.log_zeta_ls);
+    char name[64];
+    snprintf(name, sizeof name, "rigid_plane_relax_rate_%.0f_below_line_only", theta_eq);
+    check(rc == DS_OK && r.rate > 0 && r.rate < bound, name,
+          "16 + 8 elements, dt 2.5e-4, t = %.2f: relax_rate %.4f; line friction alone %.4f; "
+          "3D coarse %.2f (docs/axisym_bem.md section 6); theta %.4f deg %s",
+          r.t_final, r.rate, bound, rate_3d, r.theta_deg, err.msg);
 }
 
 int main(void)
@@ -108,7 +158,9 @@ int main(void)
     free_drop_linear_rate();
     free_drop_series_rate();
     rigid_plane_steps();
-    if (test_validate())
-        rigid_relax_rate();
+    if (test_validate()) {
+        rigid_relax_rate(75, 1.0, 9.7);  /* 3D coarse, dt -> 0 */
+        rigid_relax_rate(60, 2.0, 6.38); /* 3D coarse, dt 0.002 (results/rigid/rates.csv) */
+    }
     return test_summary();
 }
