@@ -61,12 +61,11 @@ int ax_freedrop_linear_rate(const ds_params *p, int n, int l, double A, double *
     double amp[3] = {0}, adot[3] = {0};
     int rc = DS_OK, made = 0;
     double sgn[3] = {0, 1, -1};
-    for (; made < 3 && rc == DS_OK; made++) {
-        rc = ax_drop_init_free(&d[made], p, n, l, sgn[made] * A, err);
+    for (int m = 0; m < 3 && rc == DS_OK; m++) {
+        rc = ax_drop_init_free(&d[m], p, n, l, sgn[m] * A, err);
+        made = m + 1; /* the init clears d[m] first: freeing it is safe even on failure */
         if (rc == DS_OK)
-            rc = ax_drop_velocity(&d[made], NULL, err);
-        if (rc != DS_OK)
-            made++;
+            rc = ax_drop_velocity(&d[m], NULL, err);
     }
     double *w = rc == DS_OK ? malloc(sizeof(double) * 2 * (size_t)d[0].n2) : NULL;
     if (rc == DS_OK && !w)

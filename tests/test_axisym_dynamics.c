@@ -153,8 +153,23 @@ static void rigid_relax_rate(double theta_eq, double t_end, double rate_3d)
           r.t_final, r.rate, bound, rate_3d, r.theta_deg, err.msg);
 }
 
+static void bad_input(void)
+{
+    ds_params p;
+    params_defaults(&p);
+    ax_run_result r;
+    ds_err e1 = {0}, e2 = {0};
+    int rc1 = axisym_dynamics_run(&p, 99, 16, NULL, &r, &e1);
+    ax_drop d;
+    int rc2 = ax_drop_init_free(&d, &p, 2, 2, 0.01, &e2); /* too few elements */
+    check(rc1 == DS_EINPUT && rc2 == DS_EINPUT, "axisym_bad_input_refused", "scene 99: %s; 2 elements: %s",
+          e1.msg, e2.msg);
+    ax_drop_free(&d);
+}
+
 int main(void)
 {
+    bad_input();
     free_drop_linear_rate();
     free_drop_series_rate();
     rigid_plane_steps();
