@@ -27,6 +27,14 @@ enum { AX_SCENE_FREE_DROP = 1, AX_SCENE_RIGID = 2 };
  * base) exceeds the shortest by this factor */
 #define AX_REDIST_RATIO 1.2
 
+/* Nodal forces F to tractions f = Mass^-1 F: the consistent spline mass
+ * (O(h^4) on smooth drops), the row-sum (lumped) mass f_i = F_i / A_i of the
+ * 3D code's dual cells, or consistent except the contact-line node's row and
+ * column, lumped: its concentrated force (the unbalanced Young force) would
+ * otherwise ring through the consistent mass along the whole cap (default on
+ * the plane; docs/axisym_bem.md section 6). */
+enum { AX_MASS_CONSISTENT = 0, AX_MASS_LUMPED = 1, AX_MASS_LUMPED_LINE = 2 };
+
 typedef struct ax_drop {
     int scene;
     ax_bem b;
@@ -39,6 +47,7 @@ typedef struct ax_drop {
     double pressure;       /* volume multiplier of the last solve */
     double theta;          /* contact angle of the last solve (plane) */
     int n_redist;          /* steps that redistributed the nodes */
+    int mass;              /* AX_MASS_*: how nodal forces become tractions */
     /* work */
     double *X, *CY, *Mass, *Mb, *K, *F, *G;
     int *piv;

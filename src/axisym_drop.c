@@ -78,6 +78,7 @@ int ax_drop_init_rigid(ax_drop *d, const ds_params *p, int ncap, int nbase, doub
     DS_TRY(ax_bem_init(&d->b, 2, ne, (const int(*)[2])ends, p->eta, err));
     d->nn = d->b.nn, d->n2 = 2 * d->nn, d->ncap_el = ncap, d->cl = ncap;
     d->nc = 1 + nbase + 1;
+    d->mass = AX_MASS_LUMPED_LINE;
     DS_TRY(alloc_work(d, err));
     for (int i = 0; i <= ncap; i++) {
         double th = 0.5 * M_PI * i / ncap;
@@ -174,6 +175,26 @@ static void friction(ax_drop *d, const double *x)
     d->Mb[(size_t)(2 * d->cl) * n2 + 2 * d->cl] = 2 * M_PI * a_cl * line_friction(d, d->theta);
 }
 
+/* AX_MASS_LUMPED / AX_MASS_LUMPED_LINE (include/axisym_dynamics.h): each
+ * lumped coupling M_ij moves onto both diagonals, so that row sums (the
+ * nodal areas int phi_i dA) and a uniform traction are kept exactly */
+static void lump_mass(ax_drop *d)
+{
+    int n2 = d->n2;
+    if (d->mass == AX_MASS_CONSISTENT)
+        return;
+    for (int a = 0; a < n2; a++)
+        for (int c = a + 1; c < n2; c++) {
+            int lump = d->mass == AX_MASS_LUMPED || a / 2 == d->cl || c / 2 == d->cl;
+            double *mac = d->Mass + (size_t)a * n2 + c, m = *mac;
+            if (!lump || m == 0.0)
+                continue;
+            d->Mass[(size_t)a * n2 + a] += m;
+            d->Mass[(size_t)c * n2 + c] += m;
+            *mac = d->Mass[(size_t)c * n2 + a] = 0.0;
+        }
+}
+
 int ax_drop_velocity(ax_drop *d, const double *x, ds_err *err)
 {
     if (!x)
@@ -185,6 +206,7 @@ int ax_drop_velocity(ax_drop *d, const double *x, ds_err *err)
         if (is_axis_r(d, k))
             d->Mass[(size_t)k * n2 + k] = 1.0;
     constraints(d, x);
+    lump_mass(d);
     int rigid = d->scene == AX_SCENE_RIGID;
     if (rigid)
         friction(d, x);

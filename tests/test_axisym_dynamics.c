@@ -153,6 +153,43 @@ static void rigid_relax_rate(double theta_eq, double t_end, double rate_3d)
           r.t_final, r.rate, bound, rate_3d, r.theta_deg, err.msg);
 }
 
+/* the zigzag of the cap's velocity next to the line: sign changes of the
+ * second difference of u_r over the last 8 cap nodes, and the apex speed */
+static int zigzag(int mass, double *apex)
+{
+    ds_params p;
+    params_defaults(&p);
+    ax_drop d;
+    ds_err err = {0};
+    if (ax_drop_init_rigid(&d, &p, 16, 8, 75.0, &err) != DS_OK)
+        return -1;
+    d.mass = mass;
+    int n = -1;
+    if (ax_drop_velocity(&d, NULL, &err) == DS_OK) {
+        n = 0;
+        for (int i = d.cl - 8; i < d.cl - 2; i++) {
+            double a = d.u[2 * (i + 2)] - 2 * d.u[2 * (i + 1)] + d.u[2 * i];
+            double b = d.u[2 * (i + 3)] - 2 * d.u[2 * (i + 2)] + d.u[2 * (i + 1)];
+            n += a * b < 0;
+        }
+        *apex = d.u[1];
+    }
+    ax_drop_free(&d);
+    return n;
+}
+
+static void line_mass_lumping(void)
+{
+    double a0 = NAN, a1 = NAN, a2 = NAN;
+    int z0 = zigzag(AX_MASS_CONSISTENT, &a0), z1 = zigzag(AX_MASS_LUMPED, &a1);
+    int z2 = zigzag(AX_MASS_LUMPED_LINE, &a2);
+    /* the line node's concentrated force rings through the consistent mass */
+    check(z2 == 0 && z1 == 0 && z0 > 0 && fabs(a2 / a1 - 1) < 0.01, "plane_line_mass_lumped_no_ringing",
+          "hemisphere at 75 deg, 16 + 8 elements: sign changes of u_r's second difference next to "
+          "the line: consistent %d, lumped %d, line-lumped (default) %d; apex u_z %.5f, %.5f, %.5f",
+          z0, z1, z2, a0, a1, a2);
+}
+
 static void bad_input(void)
 {
     ds_params p;
@@ -173,6 +210,7 @@ int main(void)
     free_drop_linear_rate();
     free_drop_series_rate();
     rigid_plane_steps();
+    line_mass_lumping();
     if (test_validate()) {
         rigid_relax_rate(75, 1.0, 9.7);  /* 3D coarse, dt -> 0 */
         rigid_relax_rate(60, 2.0, 6.38); /* 3D coarse, dt 0.002 (results/rigid/rates.csv) */
