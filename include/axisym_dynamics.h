@@ -23,8 +23,8 @@
 
 enum { AX_SCENE_FREE_DROP = 1, AX_SCENE_RIGID = 2 };
 
-/* the nodes are redistributed when the longest element of the cap (or the
- * base) exceeds the shortest by this factor */
+/* the free drop's nodes are redistributed when the longest element exceeds
+ * the shortest by this factor */
 #define AX_REDIST_RATIO 1.2
 
 /* Nodal forces F to tractions f = Mass^-1 F: the consistent spline mass
@@ -47,6 +47,8 @@ typedef struct ax_drop {
     double pressure;       /* volume multiplier of the last solve */
     double theta;          /* contact angle of the last solve (plane) */
     int n_redist;          /* steps that redistributed the nodes */
+    double redist_ratio;   /* redistribute when the longest element exceeds the shortest
+                              by this factor (free drop AX_REDIST_RATIO; plane 0: always) */
     int mass;              /* AX_MASS_*: how nodal forces become tractions */
     /* work */
     double *X, *CY, *Mass, *Mb, *K, *F, *G;
@@ -72,7 +74,7 @@ int ax_drop_velocity(ax_drop *d, const double *x, ds_err *err);
 
 /* One Heun step of length dt, then the nodes redistributed to equal arc
  * length (the base's to equal spacing) if their spacing has degraded past
- * AX_REDIST_RATIO, and the volume restored exactly by Newton along the
+ * d->redist_ratio, and the volume restored exactly by Newton along the
  * volume gradient of the cap's free nodes (the base stays on z = 0: u_z = 0
  * there is a constraint). */
 int ax_drop_step(ax_drop *d, double dt, ds_err *err);

@@ -54,6 +54,7 @@ int ax_drop_init_free(ax_drop *d, const ds_params *p, int n, int l, double A, ds
     int ends[1][2] = {{AX_END_AXIS, AX_END_AXIS}};
     DS_TRY(ax_bem_init(&d->b, 1, &n, (const int(*)[2])ends, p->eta, err));
     d->nn = d->b.nn, d->n2 = 2 * d->nn, d->ncap_el = n, d->nc = 2;
+    d->redist_ratio = AX_REDIST_RATIO;
     DS_TRY(alloc_work(d, err));
     for (int i = 0; i <= n; i++) {
         double th = M_PI * i / n, c = cos(th);
@@ -79,6 +80,7 @@ int ax_drop_init_rigid(ax_drop *d, const ds_params *p, int ncap, int nbase, doub
     d->nn = d->b.nn, d->n2 = 2 * d->nn, d->ncap_el = ncap, d->cl = ncap;
     d->nc = 1 + nbase + 1;
     d->mass = AX_MASS_LUMPED_LINE;
+    d->redist_ratio = 0.0;
     DS_TRY(alloc_work(d, err));
     for (int i = 0; i <= ncap; i++) {
         double th = 0.5 * M_PI * i / ncap;
@@ -328,10 +330,10 @@ static double spacing_ratio(const ax_drop *d, const double *k, int e0, int e1)
     return hi / lo;
 }
 
-/* Redistribution only when the spacing has degraded (AX_REDIST_RATIO): each
- * one moves the curve by its interpolation error, O(h^4), which summed over
- * every step would bias a small mode's decay (free drop, A = 1e-3, 32
- * elements: -6.7e-4 with a redistribution per step). */
+/* Redistribution when the spacing has degraded past d->redist_ratio (free
+ * drop), or every step (plane, ratio 0): there the line outruns the cap's
+ * nodes, and a redistribution after many steps moved the end tangent, the
+ * contact angle, by up to 0.3 deg at once (docs/axisym_bem.md section 6). */
 static int restore_and_redistribute(ax_drop *d, ds_err *err)
 {
     int n2 = d->n2;
@@ -339,8 +341,8 @@ static int restore_and_redistribute(ax_drop *d, ds_err *err)
     if (!k)
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     ax_bem_element_coeffs(&d->b, d->x, k);
-    int cap = spacing_ratio(d, k, 0, d->ncap_el) > AX_REDIST_RATIO;
-    int base = d->scene == AX_SCENE_RIGID && spacing_ratio(d, k, d->ncap_el, d->b.nel) > AX_REDIST_RATIO;
+    int cap = spacing_ratio(d, k, 0, d->ncap_el) > d->redist_ratio;
+    int base = d->scene == AX_SCENE_RIGID && spacing_ratio(d, k, d->ncap_el, d->b.nel) > d->redist_ratio;
     free(k);
     if (base) { /* the base: on z = 0, equally spaced */
         int nb = d->nn - 1 - d->cl;
