@@ -38,6 +38,8 @@ typedef struct run_loop {
     double wall_before;     /* wall seconds of the legs before this process */
     dt_control dtc;         /* the adaptive step (include/timestep.h) */
     double t_window, t_residual; /* first time each equilibrium test held (-1: not yet) */
+    int certified;          /* the run stopped with both tests held */
+    double res_ref, t_res_ref; /* the residual's last 10 % fall and when */
 } run_loop;
 
 /* main(): `run --resume DIR [options]` becomes the checkpoint's command line

@@ -14,6 +14,7 @@ typedef struct scene_summary {
      * the equilibrium conditions (include/equilibrium.h) and the speed
      * window; converged: both hold.  When each first held (NAN: never) */
     double t_residual, t_window;
+    int certified; /* converged with the residual test too */
     double equilibrium_residual, residual_cap, residual_line;
     long steps;
     double dt_min, dt_max, dt_median; /* over the accepted steps */

@@ -13,7 +13,8 @@
  * and the redistribution keeps up), by --dt-max, and halved after a step in
  * which the free energy rose (outside redistribution steps: the gradient
  * flow must descend) or the equilibrium residual grew by more than
- * DT_RES_JUMP in one step (it is held where the residual grows slower, a
+ * DT_RES_JUMP in one step or the mesh was redistributed in two steps in a
+ * row (held after one) (it is held where the residual grows slower, a
  * real slow passage: 1.01x per step on the coarse clamped scene at
  * t ~ 0.7 at any step size): on the elastic sheet
  * the staggered droplet and sheet steps turn into a steady motion above a
@@ -71,6 +72,7 @@ typedef struct dt_control {
     int retries;          /* failed steps retried smaller, over the run */
     int estimates;        /* accepted steps with an error estimate */
     double res_prev;      /* end: the residual of the step before */
+    int remeshed_prev;    /* end: the step before redistributed the mesh */
     double finish;        /* cap of the equilibrium finish (src/protocol.c; 0: none) */
     int nhist;            /* valid entries of the history (<= 3) */
     double th[3], qt[3][2]; /* t, (theta in rad, r) of the last accepted states */

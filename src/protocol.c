@@ -68,6 +68,8 @@
  * g / sin(theta), 0.11 deg at 90 deg, 0.16 deg at 135, against the +-2 deg
  * of tests/rigid_caps.sh; a cap residual a curvature error of 2e-3. */
 #define EQ_RESIDUAL 2e-3
+/* how long the finish may run after the speed window first held */
+#define EQ_FINISH 0.5
 #define N_FRAMES 10   /* VTU frames over the first FRAME_SPAN (or t_end), besides the final one */
 #define FRAME_SPAN 5.0
 
@@ -362,6 +364,7 @@ static int write_outputs(const ds_params *p, droplet_sim *s, int substrate, cons
     }
     sum.converged = converged;
     sum.dt_retries = lp->dtc.retries;
+    sum.certified = converged && lp->certified;
     sum.t_window = lp->t_window >= 0 ? lp->t_window : NAN;
     sum.t_residual = lp->t_residual >= 0 ? lp->t_residual : NAN;
 
@@ -420,6 +423,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         s.volume = mesh_volume(&s.drop, s.x);
         lp.next_frame = frame_dt;
         lp.t_window = lp.t_residual = -1;
+        lp.res_ref = INFINITY;
         rc = write_frames(&s, p->out_dir, lp.frame++, err);
     }
     if (rc != DS_OK) {
@@ -495,6 +499,14 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
             if (res && !(lp.t_residual >= 0))
                 lp.t_residual = s.t;
             if (win && res) {
+                converged = lp.certified = 1;
+                break;
+            }
+            /* the speed window alone, held through EQ_FINISH of the finish
+             * below without the residual test: at rest by the flow but not
+             * certified (rigid 150 deg, coarse: the line creeps at 0.1 deg
+             * per tau0 with a line residual 5.7e-3 that no longer falls) */
+            if (win && lp.t_window >= 0 && s.t >= lp.t_window + EQ_FINISH) {
                 converged = 1;
                 break;
             }
@@ -504,7 +516,14 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
              * from here the step is capped and the cap halved at every such
              * step, down to the automatic fixed step; it is lifted again
              * only if the state starts to move (residual 10x the test's) */
-            if (adaptive && win && !res)
+            /* a residual that has not fallen by 10 % over EQ_FINISH has
+             * stalled at the floor of this step: the finish too */
+            if (!(s.eqr.residual >= 0.9 * lp.res_ref)) {
+                lp.res_ref = s.eqr.residual;
+                lp.t_res_ref = s.t;
+            }
+            int stalled = s.t - lp.t_res_ref > EQ_FINISH && !res;
+            if (adaptive && ((win && !res) || stalled))
                 lp.dtc.finish = fmax(0.5 * (lp.dtc.finish > 0 ? lp.dtc.finish : dt),
                                      droplet_sim_auto_dt(&s));
             if (s.eqr.residual > 10 * EQ_RESIDUAL)

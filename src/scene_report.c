@@ -25,6 +25,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_int(&j, "drop_vertices", s->drop.nv);
     out_json_bool(&j, "converged", sum->converged);
     if (p->protocol != PROTO_FREE_DROP) {
+        out_json_bool(&j, "equilibrium_certified", sum->certified);
         out_json_num(&j, "t_residual_test", sum->t_residual);
         out_json_num(&j, "t_speed_window_test", sum->t_window);
         out_json_num(&j, "equilibrium_residual", sum->equilibrium_residual);

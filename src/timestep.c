@@ -66,6 +66,14 @@ void dt_control_accepted(dt_control *c, int mode, const dt_step *st, double dt_a
             next = fmin(next, 0.5 * dt);
         else if (rising)
             next = fmin(next, dt);
+        /* a redistribution in every step is a step too long for the mesh
+         * (rigid 150 deg at dt = 0.05: every step, and no state left that
+         * the residual test reads); two in a row halve the step, one holds it */
+        if (st->remeshed && c->remeshed_prev)
+            next = fmin(next, 0.5 * dt);
+        else if (st->remeshed)
+            next = fmin(next, dt);
+        c->remeshed_prev = st->remeshed;
         c->res_prev = st->residual;
     }
     c->dt = fmin(fmax(next, 0.25 * dt_auto), cap);
