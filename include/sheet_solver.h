@@ -10,6 +10,19 @@
 #include "sheet.h"
 #include "sparse_chol.h"
 
+/* Where the solver's time goes, accumulated over its calls (printed by
+ * `dropsheet bench`; zero it to start a new account). */
+typedef struct sheet_solver_prof {
+    long calls, iterations, factorizations, chord_steps, backtracks;
+    long energy_evals;      /* energy + forces (start and line-search trials) */
+    double t_total;         /* in sheet_relax */
+    double t_assemble;      /* Newton matrix: element Hessians into the factor */
+    double t_factor;        /* numeric factorisations */
+    double t_solve;         /* triangular solves */
+    double t_energy;        /* energy + forces (the gradient), fold checks */
+    double t_symbolic;      /* ordering and symbolic analysis (once, at set-up) */
+} sheet_solver_prof;
+
 /* The quasi-static solver of one sheet and its work space (src/sheet_relax.c). */
 typedef struct sheet_solver {
     sheet_sim *s;      /* the sheet it solves for (not owned) */
@@ -28,12 +41,15 @@ typedef struct sheet_solver {
     int newton_exact;  /* assemble the exact element Hessians (no projection) */
     double lm_mu;      /* Levenberg-Marquardt shift of the exact Newton matrix,
                           kept from call to call (0: plain Newton) */
+    sheet_solver_prof prof;
 } sheet_solver;
 
 /* Set up the work space of the solver of sheet s (kept by pointer: s must
  * outlive w).  DS_OK, or DS_ENUMERIC (out of memory, w freed). */
 int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err);
 void sheet_solver_free(sheet_solver *w);
+/* Zero the account w->prof, but for the set-up's t_symbolic. */
+void sheet_solver_prof_reset(sheet_solver *w);
 
 
 typedef struct sheet_relax_opts {

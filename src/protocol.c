@@ -461,6 +461,7 @@ int protocol_bench(const ds_params *p, ds_err *err)
     /* one step outside the timing: first-touch of the big arrays */
     int rc = droplet_sim_step(&s, dt, err);
     s.t_assembly = s.t_factor = s.t_other = s.t_sheet = 0;
+    sheet_solver_prof_reset(&s.solver);
     double w0 = omp_get_wtime();
     for (int k = 0; k < p->steps && rc == DS_OK; k++)
         rc = droplet_sim_step(&s, dt, err);

@@ -120,6 +120,22 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
     out_json_num(&j, "dgemm_gflops_worst", have ? lb.dgemm_gflops[0] : nan);
     out_json_num(&j, "step_per_dgetrf", have ? wall / steps / lb.dgetrf[0] : nan);
     out_json_num(&j, "kernel_evals_per_step", (double)s->n_eval / (steps + 1));
+    if (s->sheet) { /* the sheet step's account (sheet_solver_prof), per timed step */
+        const sheet_solver_prof *q = &s->solver.prof;
+        out_json_num(&j, "sheet_relax_calls_per_step", (double)q->calls / steps);
+        out_json_num(&j, "sheet_newton_per_step", (double)q->iterations / steps);
+        out_json_num(&j, "sheet_factorizations_per_step", (double)q->factorizations / steps);
+        out_json_num(&j, "sheet_chord_steps_per_step", (double)q->chord_steps / steps);
+        out_json_num(&j, "sheet_backtracks_per_step", (double)q->backtracks / steps);
+        out_json_num(&j, "sheet_energy_evals_per_step", (double)q->energy_evals / steps);
+        out_json_num(&j, "sheet_relax_s", q->t_total / steps);
+        out_json_num(&j, "sheet_hessian_s", q->t_assemble / steps);
+        out_json_num(&j, "sheet_factor_s", q->t_factor / steps);
+        out_json_num(&j, "sheet_solve_s", q->t_solve / steps);
+        out_json_num(&j, "sheet_energy_s", q->t_energy / steps);
+        out_json_num(&j, "sheet_coupling_s", (s->t_sheet - q->t_total) / steps);
+        out_json_num(&j, "sheet_symbolic_s", q->t_symbolic); /* once per run */
+    }
     int rc = out_json_end(&j, err);
     if (rc == DS_OK)
         rc = out_json_print(&j, fp, err);

@@ -49,6 +49,7 @@ static void chol_sink(void *ctx, int nvert, const int *verts, const double *He)
 static double assemble_newton_matrix(sheet_solver *w, const double *x, double mu)
 {
     sheet_sim *s = w->s;
+    double t0 = omp_get_wtime();
     sparse_chol_zero(&w->chol);
     chol_ctx ctx = {&w->chol, w->frozen};
     sheet_newton_elements(s, x, w->newton_exact, chol_sink, &ctx);
@@ -61,6 +62,7 @@ static double assemble_newton_matrix(sheet_solver *w, const double *x, double mu
             dmax = fmax(dmax, D[4 * c]);
         }
     }
+    w->prof.t_assemble += omp_get_wtime() - t0;
     return dmax;
 }
 
@@ -125,6 +127,13 @@ void sheet_solver_free(sheet_solver *w)
     memset(w, 0, sizeof *w);
 }
 
+void sheet_solver_prof_reset(sheet_solver *w)
+{
+    double t_symbolic = w->prof.t_symbolic; /* the set-up's, kept */
+    memset(&w->prof, 0, sizeof w->prof);
+    w->prof.t_symbolic = t_symbolic;
+}
+
 int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err)
 {
     const size_t n3 = (size_t)3 * s->nv;
@@ -138,12 +147,16 @@ int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err)
     w->frozen_factored = malloc(n3);
     w->n_ref = malloc((size_t)3 * s->nt * sizeof *w->n_ref);
     if (!w->step || !w->x_try || !w->f_try || !w->f || !w->frozen || !w->frozen_factored ||
-        !w->n_ref ||
-        matrix_graph(s, &w->adj_start, &w->adj) ||
-        sparse_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
+        !w->n_ref || matrix_graph(s, &w->adj_start, &w->adj)) {
         sheet_solver_free(w);
         return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
     }
+    double t0 = omp_get_wtime();
+    if (sparse_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
+        sheet_solver_free(w);
+        return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
+    }
+    w->prof.t_symbolic = omp_get_wtime() - t0;
     mesh_tri_normals(&s->m, s->x_ref, w->n_ref, NULL);
     return DS_OK;
 }
@@ -161,7 +174,8 @@ static double total_energy(sheet_solver *w, const double *x, const double *f_ext
                            double *E_sheet)
 {
     sheet_sim *s = w->s;
-    double E;
+    double E, t0 = omp_get_wtime();
+    w->prof.energy_evals++;
     sheet_energy_forces_all(s, x, f, &E);
     *E_sheet = E;
     if (f_ext)
@@ -176,6 +190,7 @@ static double total_energy(sheet_solver *w, const double *x, const double *f_ext
                 E += 0.5 * pc[i / 3] * d * d;
                 f[i] -= pc[i / 3] * d;
             }
+    w->prof.t_energy += omp_get_wtime() - t0;
     return E;
 }
 
@@ -201,17 +216,28 @@ static double force_scale(const sheet_solver *w, const double *f, const double *
 
 /* Does any triangle turn over (by more than 90 degrees against its
  * reference normal)?  The Skalak energy cannot see a mirrored triangle. */
-static int folded(const sheet_solver *w, const double *x)
+static int folded(sheet_solver *w, const double *x)
 {
     const sheet_sim *s = w->s;
-    for (int t = 0; t < s->nt; t++) {
+    double t0 = omp_get_wtime();
+    int fold = 0;
+    for (int t = 0; t < s->nt && !fold; t++) {
         const int *v = s->m.tri + 3 * t;
         double N[3];
         tri_cross_at(v, x, N);
-        if (!(vdot(N, w->n_ref + 3 * t) > 0.0))
-            return 1;
+        fold = !(vdot(N, w->n_ref + 3 * t) > 0.0);
     }
-    return 0;
+    w->prof.t_energy += omp_get_wtime() - t0;
+    return fold;
+}
+
+/* The factorisation and the solve, timed. */
+static int timed_factor(sheet_solver *w)
+{
+    double t0 = omp_get_wtime();
+    int rc = sparse_chol_factor(&w->chol);
+    w->prof.t_factor += omp_get_wtime() - t0;
+    return rc;
 }
 
 /* Factor the Newton matrix at s->x, with Levenberg shifts if needed.
@@ -224,7 +250,7 @@ static int factorize(sheet_solver *w, sheet_relax_stats *st)
     for (int attempt = 0; attempt < 8; attempt++) {
         double dmax = assemble_newton_matrix(w, s->x, mu);
         st->factorizations++;
-        if (sparse_chol_factor(&w->chol) == 0) {
+        if (timed_factor(w) == 0) {
             w->factor_valid = 1;
             memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
             return 0;
@@ -241,7 +267,9 @@ static void solve_step(sheet_solver *w, const double *f_ext)
     sheet_sim *s = w->s;
     for (int i = 0; i < 3 * s->nv; i++)
         w->step[i] = w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0);
+    double t0 = omp_get_wtime();
     sparse_chol_solve(&w->chol, w->step);
+    w->prof.t_solve += omp_get_wtime() - t0;
 }
 
 /* Backtracking line search along w->step from s->x (energy E, residual r),
@@ -305,7 +333,7 @@ static int levenberg_step(sheet_solver *w, const double *f_ext, double *E, doubl
         double mu_floor = 1e-8 * dmax;
         st->factorizations++;
         w->factor_valid = 0;
-        if (sparse_chol_factor(&w->chol) == 0) {
+        if (timed_factor(w) == 0) {
             w->factor_valid = 1;
             memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
             solve_step(w, f_ext);
@@ -404,6 +432,12 @@ int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
     if (st.iterations == 0)
         st.max_energy_rise = 0.0;
     st.wall_s = omp_get_wtime() - t0;
+    w->prof.calls++;
+    w->prof.iterations += st.iterations;
+    w->prof.factorizations += st.factorizations;
+    w->prof.chord_steps += st.chord_steps;
+    w->prof.backtracks += st.backtracks;
+    w->prof.t_total += st.wall_s;
     if (stats)
         *stats = st;
     return rc;
