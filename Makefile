@@ -30,7 +30,7 @@ CFLAGS   ?= $(OPT) -g
 ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) -fopenmp -Iinclude -Ikernels $(SANITIZE)
 # Vector flags go to kernel files only (BLIS habit): the drivers stay portable.
 KERNEL_CFLAGS ?= -O3 -march=native -fno-math-errno -fno-trapping-math
-LDLIBS   := -llapacke -lopenblas -lm
+LDLIBS   := -lcholmod -llapacke -lopenblas -lm
 LDFLAGS  ?=
 ALL_LDFLAGS = $(LDFLAGS) -fopenmp $(SANITIZE)
 

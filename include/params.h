@@ -39,6 +39,8 @@ typedef struct ds_params {
                                back to the double LU; 0: double LU (--lu double) */
     int sheet_static;       /* 1: sheet relaxed to equilibrium every step
                                (--sheet static); 0: implicit Euler of its friction */
+    int sheet_solver;       /* sparse Cholesky of the sheet's Newton matrix
+                               (--sheet-solver own|cholmod): SPARSE_CHOL_* */
     double coupling_radius; /* droplet-sheet transfer radius in sheet edge lengths
                                (--coupling-radius, 0: barycentric in one triangle) */
     double coupling_line;   /* reach of the contact-line vertices' transfer along the line,

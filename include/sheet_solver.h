@@ -45,8 +45,9 @@ typedef struct sheet_solver {
 } sheet_solver;
 
 /* Set up the work space of the solver of sheet s (kept by pointer: s must
- * outlive w).  DS_OK, or DS_ENUMERIC (out of memory, w freed). */
-int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err);
+ * outlive w), its Newton matrix factored by chol_method (SPARSE_CHOL_*).
+ * DS_OK, or DS_ENUMERIC (out of memory, w freed). */
+int sheet_solver_init(sheet_solver *w, sheet_sim *s, int chol_method, ds_err *err);
 void sheet_solver_free(sheet_solver *w);
 /* Zero the account w->prof, but for the set-up's t_symbolic. */
 void sheet_solver_prof_reset(sheet_solver *w);
@@ -97,6 +98,28 @@ sheet_relax_opts sheet_relax_opts_default(void);
  * (s->x is then the last accepted, lower-energy state). */
 int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
                 const sheet_relax_opts *opts, sheet_relax_stats *stats, ds_err *err);
+
+/* The Newton matrix of sheet_relax at x into w->chol, not factored:
+ * projected element Hessians, the prescribed components (s->fixed) as
+ * identity rows, prox_c[v] (NULL: none) on the diagonal as the implicit
+ * step's friction term.  For the tests and benchmarks of the factorisation. */
+void sheet_solver_assemble(sheet_solver *w, const double *x, const double *prox_c);
+
+/* The same Newton matrix in the two sparse Cholesky back ends, side by side
+ * (src/sheet_chol_pair.c): the sheet of mesh `path` (clamped, d = 0.02) at a
+ * fixed droplet-like state x (a dimple under the base, a ridge at r = 1, a
+ * radial stretch), with the friction term of the default coarse step.
+ * tests/test_cholmod.c checks that they agree, bench/bench_sheet_chol.c
+ * times them. */
+typedef struct sheet_chol_pair {
+    sheet_sim sh;
+    sheet_solver w[2]; /* [SPARSE_CHOL_OWN], [SPARSE_CHOL_CHOLMOD] */
+    double *prox;      /* nv */
+} sheet_chol_pair;
+int sheet_chol_pair_open(sheet_chol_pair *q, const char *path, ds_err *err);
+/* Assemble the matrix into w[k] (again: the own factor overwrites it). */
+void sheet_chol_pair_assemble(sheet_chol_pair *q, int k);
+void sheet_chol_pair_close(sheet_chol_pair *q);
 
 /* ---- module internals ---- */
 

@@ -7,9 +7,19 @@
 #ifndef DS_SPARSE_CHOL_H
 #define DS_SPARSE_CHOL_H
 
+/* The factorisation behind the interface: the own left-looking block
+ * Cholesky (src/sparse_chol.c) or SuiteSparse CHOLMOD, supernodal, with its
+ * own ordering (src/sparse_chol_cholmod.c).  Either is the other's test
+ * oracle (tests/test_sparse_chol.c). */
+enum { SPARSE_CHOL_OWN = 0, SPARSE_CHOL_CHOLMOD = 1 };
+/* The one of the runs (--sheet-solver): the faster on the default and fine
+ * sheets (docs/model.md, "Why the sheet is quasi-static, and how"). */
+#define SPARSE_CHOL_DEFAULT SPARSE_CHOL_OWN
+
 /* Sparse Cholesky factor in 3x3 blocks, one block per pair of vertices
  * (src/sparse_chol.c): nested-dissection order, left-looking factorisation. */
 typedef struct sparse_chol {
+    int method;        /* SPARSE_CHOL_* */
     int nb;            /* block rows (vertices) */
     int nnz;           /* off-diagonal blocks of L */
     int *order;        /* nb: elimination position of each vertex */
@@ -19,14 +29,16 @@ typedef struct sparse_chol {
     double *D;         /* 9 nb: diagonal blocks (matrix, then factor) */
     int *link, *next, *ptr, *map; /* factorisation work */
     double *y;         /* 3 nb: solve work */
+    struct sparse_chol_cm *cm; /* CHOLMOD's matrix and factor (method CHOLMOD) */
 } sparse_chol;
 
 /* Order and analyse the symmetric block pattern given by the vertex graph
  * (CSR adj_start/adj, must include every pair an element couples) using
- * the planar positions x (3 nv) for the bisection.  Returns 0 or -1 (out of
- * memory). */
+ * the planar positions x (3 nv) for the bisection; with method
+ * SPARSE_CHOL_CHOLMOD also CHOLMOD's analysis of the same pattern.  Returns
+ * 0 or -1 (out of memory). */
 int sparse_chol_init(sparse_chol *ch, int nv, const int *adj_start, const int *adj,
-                    const double *x);
+                    const double *x, int method);
 void sparse_chol_free(sparse_chol *ch);
 void sparse_chol_zero(sparse_chol *ch);
 /* Add the 3x3 block (rows: components of vertex a, columns: of b); pass
@@ -34,9 +46,28 @@ void sparse_chol_zero(sparse_chol *ch);
 void sparse_chol_add(sparse_chol *ch, int a, int b, const double *blk);
 /* The diagonal block of vertex v (before factorisation: the matrix). */
 double *sparse_chol_diag(sparse_chol *ch, int v);
-/* In place; 0, or -1 if the matrix is not positive definite. */
+/* In place (own; CHOLMOD keeps the matrix and factors a copy); 0, or -1 if
+ * the matrix is not positive definite. */
 int sparse_chol_factor(sparse_chol *ch);
 /* b (3 nv, vertex numbering) <- A^-1 b with the factor. */
 void sparse_chol_solve(sparse_chol *ch, double *b);
+/* y = A x (absval: |A| x) with the matrix in the block storage, i.e. before
+ * an own factorisation or at any time with CHOLMOD (which factors a copy).
+ * 0 or -1 (out of memory). */
+int sparse_chol_times(const sparse_chol *ch, const double *x, double *y, int absval);
+/* "own" or "cholmod" -> SPARSE_CHOL_*, -1 if neither; and back. */
+int sparse_chol_method_parse(const char *name);
+const char *sparse_chol_method_name(int method);
+
+/* ---- module internals ---- */
+
+/* The stored block of L (or of the matrix before factorisation) at
+ * elimination row r > column c; the pattern must contain it. */
+double *sparse_chol_block(const sparse_chol *ch, int r, int c);
+/* The CHOLMOD back end (src/sparse_chol_cholmod.c). */
+int sparse_chol_cm_init(sparse_chol *ch, const int *adj_start, const int *adj);
+void sparse_chol_cm_free(sparse_chol *ch);
+int sparse_chol_cm_factor(sparse_chol *ch);
+void sparse_chol_cm_solve(sparse_chol *ch, double *b);
 
 #endif

@@ -11,6 +11,7 @@
 #include "params.h"
 #include "protocol.h"
 #include "provenance.h"
+#include "sparse_chol.h"
 
 #define DS_VERSION DS_RELEASE
 
@@ -32,7 +33,8 @@ static void print_help(FILE *fp)
         "                [--scheme implicit|explicit] [--coupling-radius R] [--coupling-line L]\n"
         "                [--coupling-across A] [--coupling-basis quadratic|linear]\n"
         "                [--contact-transfer smooth|ring]\n"
-        "                [--sheet implicit|static] [--factor reuse|fresh] [--lu double|mixed]\n"
+        "                [--sheet implicit|static] [--sheet-solver own|cholmod]\n"
+        "                [--factor reuse|fresh] [--lu double|mixed]\n"
         "                [--grips clamped|sliding] [--out DIR] [--threads N] [--quiet]\n"
         "                [--checkpoint-every N]\n"
         "  dropsheet run --resume DIR [--threads N] [--quiet]\n"
@@ -74,6 +76,9 @@ static void print_help(FILE *fp)
         "                   where that fails) (default %s)\n"
         "  --sheet S        implicit (Euler step of the sheet friction, default) or\n"
         "                   static (relaxed to equilibrium every step)\n"
+        "  --sheet-solver C  sparse Cholesky of the sheet's Newton matrix: own (block,\n"
+        "                   nested dissection) or cholmod (SuiteSparse, supernodal)\n"
+        "                   (default %s)\n"
         "  --coupling-radius R  droplet-sheet transfer radius in local spacings\n"
         "                   (default %g; 0: barycentric in the sheet triangle)\n"
         "  --coupling-line L  reach of the contact-line vertices' transfer along the\n"
@@ -112,7 +117,8 @@ static void print_help(FILE *fp)
         "exit status: 0 success, 2 invalid input, 3 numerical failure.\n",
         params_protocol_name(d.protocol), d.theta_eq_deg, d.thickness, d.strain,
         params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.t_end,
-        d.lu_mixed ? "mixed" : "double", d.coupling_radius, d.coupling_line, d.t_relax,
+        d.lu_mixed ? "mixed" : "double", sparse_chol_method_name(d.sheet_solver),
+        d.coupling_radius, d.coupling_line, d.t_relax,
         d.strain_rate, d.out_dir, d.threads, d.steps);
 }
 

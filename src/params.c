@@ -9,6 +9,8 @@
  */
 #include "params.h"
 
+#include "sparse_chol.h"
+
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -40,6 +42,7 @@ void params_defaults(ds_params *p)
     p->t_relax = 0.05;
     p->strain_rate = 1.0;
     p->lu_mixed = 1; /* faster at the same backward error (docs/model.md section 5) */
+    p->sheet_solver = SPARSE_CHOL_DEFAULT;
     strcpy(p->out_dir, "results/run");
     p->threads = 0;
     p->quiet = 0;
@@ -299,6 +302,15 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         }
         return DS_FAIL(err, DS_EINPUT,
                        "option --sheet: unknown sheet dynamics '%s' (implicit, static)", v);
+    }
+    if (strcmp(o, "--sheet-solver") == 0) {
+        int m = sparse_chol_method_parse(v);
+        if (m >= 0) {
+            p->sheet_solver = m;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --sheet-solver: unknown sparse Cholesky '%s' (own, cholmod)", v);
     }
     if (strcmp(o, "--coupling-radius") == 0) {
         DS_TRY(parse_double(o, v, &x, err));

@@ -2,6 +2,8 @@
  * (include/params_json.h). */
 #include "params_json.h"
 
+#include "sparse_chol.h"
+
 void out_json_inputs(out_json *j, const ds_params *p, const char *key)
 {
     out_json_object_begin(j, key);
@@ -24,6 +26,7 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_num(j, "strain_rate", p->strain_rate);
     out_json_str(j, "scheme", p->explicit_step ? "explicit" : "implicit");
     out_json_str(j, "sheet", p->sheet_static ? "static" : "implicit");
+    out_json_str(j, "sheet_solver", sparse_chol_method_name(p->sheet_solver));
     out_json_str(j, "factor", p->factor_fresh ? "fresh" : "reuse");
     out_json_str(j, "lu", p->lu_mixed ? "mixed" : "double");
     out_json_num(j, "coupling_radius", p->coupling_radius);

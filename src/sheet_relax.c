@@ -66,6 +66,14 @@ static double assemble_newton_matrix(sheet_solver *w, const double *x, double mu
     return dmax;
 }
 
+void sheet_solver_assemble(sheet_solver *w, const double *x, const double *prox_c)
+{
+    memcpy(w->frozen, w->s->fixed, (size_t)3 * w->s->nv);
+    w->prox_c = prox_c;
+    assemble_newton_matrix(w, x, 0.0);
+    w->prox_c = NULL;
+}
+
 /* ---- set-up: the vertex graph of the Newton matrix ---- */
 
 /* Neighbours of every vertex through a triangle or a bending hinge, CSR. */
@@ -134,7 +142,7 @@ void sheet_solver_prof_reset(sheet_solver *w)
     w->prof.t_symbolic = t_symbolic;
 }
 
-int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err)
+int sheet_solver_init(sheet_solver *w, sheet_sim *s, int chol_method, ds_err *err)
 {
     const size_t n3 = (size_t)3 * s->nv;
     memset(w, 0, sizeof *w);
@@ -152,7 +160,7 @@ int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err)
         return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
     }
     double t0 = omp_get_wtime();
-    if (sparse_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref)) {
+    if (sparse_chol_init(&w->chol, s->nv, w->adj_start, w->adj, s->x_ref, chol_method)) {
         sheet_solver_free(w);
         return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
     }

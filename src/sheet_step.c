@@ -35,7 +35,7 @@ int droplet_sim_sheet_init(droplet_sim *s, ds_err *err)
         s->sheet = NULL;
         return rc;
     }
-    DS_TRY(sheet_solver_init(&s->solver, s->sheet, err));
+    DS_TRY(sheet_solver_init(&s->solver, s->sheet, s->p->sheet_solver, err));
     s->fsheet = calloc(3 * (size_t)s->sheet->nv, sizeof(double));
     if (!s->fsheet)
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");

@@ -240,14 +240,16 @@ void sparse_chol_free(sparse_chol *ch)
     free(ch->ptr);
     free(ch->map);
     free(ch->y);
+    sparse_chol_cm_free(ch);
     memset(ch, 0, sizeof *ch);
 }
 
 int sparse_chol_init(sparse_chol *ch, int nv, const int *adj_start, const int *adj,
-                    const double *x)
+                    const double *x, int method)
 {
     memset(ch, 0, sizeof *ch);
     ch->nb = nv;
+    ch->method = method;
     ch->order = malloc((size_t)nv * sizeof *ch->order);
     ch->colptr = calloc((size_t)nv + 1, sizeof *ch->colptr);
     ch->D = malloc((size_t)9 * nv * sizeof *ch->D);
@@ -259,7 +261,8 @@ int sparse_chol_init(sparse_chol *ch, int nv, const int *adj_start, const int *a
     if (!ch->order || !ch->colptr || !ch->D || !ch->link || !ch->next || !ch->ptr ||
         !ch->map || !ch->y || nested_dissection(ch, adj_start, adj, x) ||
         symbolic(ch, adj_start, adj) ||
-        !(ch->L = malloc((size_t)9 * (ch->nnz > 0 ? ch->nnz : 1) * sizeof *ch->L))) {
+        !(ch->L = malloc((size_t)9 * (ch->nnz > 0 ? ch->nnz : 1) * sizeof *ch->L)) ||
+        (method == SPARSE_CHOL_CHOLMOD && sparse_chol_cm_init(ch, adj_start, adj))) {
         sparse_chol_free(ch);
         return -1;
     }
@@ -272,6 +275,19 @@ void sparse_chol_zero(sparse_chol *ch)
     memset(ch->D, 0, (size_t)9 * ch->nb * sizeof *ch->D);
 }
 
+double *sparse_chol_block(const sparse_chol *ch, int r, int c)
+{
+    int lo = ch->colptr[c], hi = ch->colptr[c + 1] - 1;
+    while (lo < hi) { /* the pattern contains r: plain bisection */
+        int mid = (lo + hi) / 2;
+        if (ch->rowidx[mid] < r)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return ch->L + 9 * lo;
+}
+
 /* Block (row vertex a, column vertex b) of the symmetric matrix; only the
  * lower triangle in elimination order is stored, so the caller passes every
  * ordered pair and the upper ones are dropped here. */
@@ -279,21 +295,12 @@ void sparse_chol_add(sparse_chol *ch, int a, int b, const double *blk)
 {
     int r = ch->order[a], c = ch->order[b];
     double *dst;
-    if (r == c) {
+    if (r == c)
         dst = ch->D + 9 * r;
-    } else if (r > c) {
-        int lo = ch->colptr[c], hi = ch->colptr[c + 1] - 1;
-        while (lo < hi) { /* the pattern contains r: plain bisection */
-            int mid = (lo + hi) / 2;
-            if (ch->rowidx[mid] < r)
-                lo = mid + 1;
-            else
-                hi = mid;
-        }
-        dst = ch->L + 9 * lo;
-    } else {
+    else if (r > c)
+        dst = sparse_chol_block(ch, r, c);
+    else
         return;
-    }
     for (int k = 0; k < 9; k++)
         dst[k] += blk[k];
 }
@@ -302,6 +309,8 @@ double *sparse_chol_diag(sparse_chol *ch, int v) { return ch->D + 9 * ch->order[
 
 int sparse_chol_factor(sparse_chol *ch)
 {
+    if (ch->method == SPARSE_CHOL_CHOLMOD)
+        return sparse_chol_cm_factor(ch);
     const int n = ch->nb;
     for (int j = 0; j < n; j++)
         ch->link[j] = -1;
@@ -338,6 +347,10 @@ int sparse_chol_factor(sparse_chol *ch)
 
 void sparse_chol_solve(sparse_chol *ch, double *b)
 {
+    if (ch->method == SPARSE_CHOL_CHOLMOD) {
+        sparse_chol_cm_solve(ch, b);
+        return;
+    }
     const int n = ch->nb;
     double *y = ch->y;
     for (int v = 0; v < n; v++)
@@ -369,4 +382,44 @@ void sparse_chol_solve(sparse_chol *ch, double *b)
     }
     for (int v = 0; v < n; v++)
         memcpy(b + 3 * v, y + 3 * ch->order[v], 3 * sizeof *y);
+}
+
+int sparse_chol_method_parse(const char *name)
+{
+    return strcmp(name, "own") == 0 ? SPARSE_CHOL_OWN
+           : strcmp(name, "cholmod") == 0 ? SPARSE_CHOL_CHOLMOD
+                                          : -1;
+}
+
+const char *sparse_chol_method_name(int method)
+{
+    return method == SPARSE_CHOL_CHOLMOD ? "cholmod" : "own";
+}
+
+int sparse_chol_times(const sparse_chol *ch, const double *x, double *y, int absval)
+{
+    const int n = ch->nb;
+    int *vert = malloc(sizeof *vert * (size_t)(n > 0 ? n : 1)); /* position -> vertex */
+    if (!vert)
+        return -1;
+    for (int v = 0; v < n; v++)
+        vert[ch->order[v]] = v;
+    memset(y, 0, sizeof *y * 3 * (size_t)n);
+    for (int j = 0; j < n; j++) {
+        const int b = vert[j];
+        for (int p = -1; p < ch->colptr[j + 1] - ch->colptr[j]; p++) {
+            /* p = -1: the diagonal block, else the p-th block below it */
+            const int a = p < 0 ? b : vert[ch->rowidx[ch->colptr[j] + p]];
+            const double *B = p < 0 ? ch->D + 9 * j : ch->L + 9 * (ch->colptr[j] + p);
+            for (int r = 0; r < 3; r++)
+                for (int c = 0; c < 3; c++) {
+                    double e = absval ? fabs(B[3 * r + c]) : B[3 * r + c];
+                    y[3 * a + r] += e * x[3 * b + c];
+                    if (p >= 0) /* the upper block, by symmetry */
+                        y[3 * b + c] += e * x[3 * a + r];
+                }
+        }
+    }
+    free(vert);
+    return 0;
 }

@@ -93,7 +93,7 @@ static void factor_matches_dpotrf(int m)
     sparse_chol ch;
     double *A = malloc(sizeof *A * (size_t)n * n), *b = malloc(sizeof *b * n),
            *y = malloc(sizeof *y * n);
-    if (sparse_chol_init(&ch, nv, start, adj, x) != 0) {
+    if (sparse_chol_init(&ch, nv, start, adj, x, SPARSE_CHOL_OWN) != 0) {
         check(0, "sparse_chol_matches_dpotrf", "sparse_chol_init failed");
         goto done;
     }

@@ -52,7 +52,7 @@ sheet_solver *testsheet_solver(sheet_sim *s)
             free_slot = k;
     }
     ds_err err = {0};
-    if (free_slot < 0 || sheet_solver_init(&solvers[free_slot].w, s, &err) != DS_OK) {
+    if (free_slot < 0 || sheet_solver_init(&solvers[free_slot].w, s, SPARSE_CHOL_DEFAULT, &err) != DS_OK) {
         check(0, "testsheet_solver", "no solver: %s", free_slot < 0 ? "too many" : err.msg);
         return NULL;
     }
