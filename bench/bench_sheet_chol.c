@@ -32,7 +32,7 @@ static int bench_mesh(const char *arg, int reps)
     }
     const int n = 3 * q.sh.nv;
     double *b = malloc(sizeof *b * n), best[2] = {INFINITY, INFINITY}, worst[2] = {0, 0};
-    double fbest[2] = {INFINITY, INFINITY};
+    double fbest[2] = {INFINITY, INFINITY}, sbest[2] = {INFINITY, INFINITY};
     int rc = b ? 0 : 1;
     for (int rep = 0; rep < reps && rc == 0; rep++)
         for (int k = 0; k < 2; k++) {
@@ -44,6 +44,7 @@ static int bench_mesh(const char *arg, int reps)
             double t1 = omp_get_wtime();
             sparse_chol_solve(&q.w[k].chol, b);
             double t = omp_get_wtime() - t0;
+            sbest[k] = fmin(sbest[k], t - (t1 - t0));
             best[k] = fmin(best[k], t);
             worst[k] = fmax(worst[k], t);
             fbest[k] = fmin(fbest[k], t1 - t0);
@@ -54,10 +55,15 @@ static int bench_mesh(const char *arg, int reps)
                "\"own_analyse_s\": %.6f, \"cholmod_analyse_s\": %.6f, "
                "\"own_s\": %.6f, \"own_s_worst\": %.6f, \"own_factor_s\": %.6f, "
                "\"cholmod_s\": %.6f, \"cholmod_s_worst\": %.6f, \"cholmod_factor_s\": %.6f, "
-               "\"own_over_cholmod\": %.3f, \"own_factor_entries\": %.0f}\n",
+               "\"own_solve_s\": %.6f, \"cholmod_solve_s\": %.6f, "
+               "\"own_over_cholmod\": %.3f, \"own_factor_entries\": %.0f, "
+               "\"cholmod_factor_entries\": %.0f, \"factor_over_solve_own\": %.1f, "
+               "\"factor_over_solve_cholmod\": %.1f}\n",
                arg, n, omp_get_max_threads(), reps, q.w[0].prof.t_symbolic,
                q.w[1].prof.t_symbolic, best[0], worst[0], fbest[0], best[1], worst[1],
-               fbest[1], best[0] / best[1], 9.0 * own->nnz + 6.0 * own->nb);
+               fbest[1], sbest[0], sbest[1], best[0] / best[1], 9.0 * own->nnz + 6.0 * own->nb,
+               sparse_chol_cm_entries(&q.w[1].chol), sparse_chol_factor_over_solve(own),
+               sparse_chol_factor_over_solve(&q.w[1].chol));
     } else {
         fprintf(stderr, "bench_sheet_chol: %s: a factorisation failed\n", arg);
     }

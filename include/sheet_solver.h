@@ -13,7 +13,7 @@
 /* Where the solver's time goes, accumulated over its calls (printed by
  * `dropsheet bench`; zero it to start a new account). */
 typedef struct sheet_solver_prof {
-    long calls, iterations, factorizations, chord_steps, backtracks;
+    long calls, iterations, factorizations, chord_steps, backtracks, guesses_taken;
     long energy_evals;      /* energy + forces (start and line-search trials) */
     double t_total;         /* in sheet_relax */
     double t_assemble;      /* Newton matrix: element Hessians into the factor */
@@ -22,6 +22,9 @@ typedef struct sheet_solver_prof {
     double t_energy;        /* energy + forces (the gradient), fold checks */
     double t_symbolic;      /* ordering and symbolic analysis (once, at set-up) */
 } sheet_solver_prof;
+
+/* Secant pairs of the quasi-Newton steps (sheet_solver.qn_*). */
+#define SHEET_QN_PAIRS 8
 
 /* The quasi-static solver of one sheet and its work space (src/sheet_relax.c). */
 typedef struct sheet_solver {
@@ -41,6 +44,16 @@ typedef struct sheet_solver {
     int newton_exact;  /* assemble the exact element Hessians (no projection) */
     double lm_mu;      /* Levenberg-Marquardt shift of the exact Newton matrix,
                           kept from call to call (0: plain Newton) */
+    /* quasi-Newton steps with the kept factor: L-BFGS whose initial inverse
+     * Hessian is the factored Newton matrix, from the secant pairs of the
+     * last SHEET_QN_PAIRS accepted steps (kept from call to call) */
+    double *qn_s, *qn_y;   /* SHEET_QN_PAIRS x 3 nv: x and -f differences */
+    double *qn_rho;        /* SHEET_QN_PAIRS: 1 / (s . y) */
+    int qn_count, qn_head; /* pairs held, slot of the next one */
+    int qn_fresh_from;     /* the call's iteration at the factorisation */
+    int qn_fresh_iters;    /* iterations of that call after it */
+    double qn_excess;      /* iterations of later calls beyond that */
+    double *x_prev, *f_prev; /* 3 nv: the point before the last step */
     sheet_solver_prof prof;
 } sheet_solver;
 
@@ -68,6 +81,11 @@ typedef struct sheet_relax_opts {
     int levenberg;     /* 1: Levenberg-Marquardt steps on the exact Newton
                           matrix first (the projected one if the shift
                           outgrows the matrix); 0: projected Newton only */
+    const double *dx_guess; /* 3 nv or NULL: the start s->x + dx_scale dx_guess
+                          (free components) is tried first, taken if it has
+                          the lower energy and folds no triangle (a warm
+                          start: same minimum, same tolerance) */
+    double dx_scale;
 } sheet_relax_opts;
 
 typedef struct sheet_relax_stats {
@@ -76,6 +94,7 @@ typedef struct sheet_relax_stats {
     int chord_steps;       /* steps with a reused factor */
     int backtracks;        /* step halvings of the line search */
     int shifts;            /* Levenberg shifts needed for the factorisation */
+    int guess_taken;       /* opts.dx_guess gave the start */
     int converged;
     double residual;       /* |f|_max over free components at the end */
     double f_scale;
@@ -87,7 +106,7 @@ typedef struct sheet_relax_stats {
 } sheet_relax_stats;
 
 /* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1, static (no prox),
- * levenberg 1. */
+ * levenberg 1, no guess. */
 sheet_relax_opts sheet_relax_opts_default(void);
 
 /* Bring the free components of s->x (not prescribed by s->fixed, not held

@@ -29,6 +29,7 @@ typedef struct sparse_chol {
     double *D;         /* 9 nb: diagonal blocks (matrix, then factor) */
     int *link, *next, *ptr, *map; /* factorisation work */
     double *y;         /* 3 nb: solve work */
+    double factor_flops; /* of a factorisation (own: from the symbolic pattern) */
     struct sparse_chol_cm *cm; /* CHOLMOD's matrix and factor (method CHOLMOD) */
 } sparse_chol;
 
@@ -55,6 +56,13 @@ void sparse_chol_solve(sparse_chol *ch, double *b);
  * an own factorisation or at any time with CHOLMOD (which factors a copy).
  * 0 or -1 (out of memory). */
 int sparse_chol_times(const sparse_chol *ch, const double *x, double *y, int absval);
+/* The block storage (L, D) was restored (a checkpoint) from one that held
+ * a factor: the own one is that factor again; CHOLMOD's storage holds the
+ * matrix it factored, which is factored again here.  0 or -1. */
+int sparse_chol_restored(sparse_chol *ch);
+/* A factorisation's flops over a solve's (4 per entry of L), from the
+ * analysis: what a factorisation costs in solves. */
+double sparse_chol_factor_over_solve(const sparse_chol *ch);
 /* "own" or "cholmod" -> SPARSE_CHOL_*, -1 if neither; and back. */
 int sparse_chol_method_parse(const char *name);
 const char *sparse_chol_method_name(int method);
@@ -69,5 +77,9 @@ int sparse_chol_cm_init(sparse_chol *ch, const int *adj_start, const int *adj);
 void sparse_chol_cm_free(sparse_chol *ch);
 int sparse_chol_cm_factor(sparse_chol *ch);
 void sparse_chol_cm_solve(sparse_chol *ch, double *b);
+/* Entries of CHOLMOD's factor L (its analysis's count). */
+double sparse_chol_cm_entries(const sparse_chol *ch);
+/* Flops of one factorisation (its analysis's count). */
+double sparse_chol_cm_flops(const sparse_chol *ch);
 
 #endif

@@ -63,6 +63,11 @@ typedef struct droplet_sim {
     double *xsheet_old;   /* 3 nv_sheet: sheet positions before the last relaxation */
     double *sheet_prox;   /* nv_sheet: xi_sh A / dt of the implicit sheet step */
     double *xsheet_sub;   /* 3 nv_sheet: start of the current sheet sub-step */
+    double *xsheet_inc;   /* 2 x 3 nv_sheet: the last two sheet steps'
+                             displacements (the last first) ... */
+    double sheet_inc_dt[2]; /* ... and their steps (0: none yet); the next
+                             step's Newton starts from their extrapolation */
+    double *xsheet_pred;  /* 3 nv_sheet: that extrapolated displacement */
     int sheet_substeps;   /* sub-steps the last sheet step needed */
     double sheet_h;       /* sheet spacing under the contact line at the start */
     double sheet_energy;

@@ -15,6 +15,14 @@
 
 #include "vec3.h"
 
+/* Below this many triangles the kernels run on the calling thread: a call
+ * is ~0.1 ms of work on the coarse sheets (5-6k triangles), less than the
+ * barriers of a parallel region cost when the other core is busy (the
+ * coarse clamped step's sheet spent 32 ms per energy evaluation at two
+ * threads beside a busy loop, 0.15 ms at one).  The fine sheet g4i (45k)
+ * stays parallel. */
+#define SHEET_PARALLEL_MIN_TRIS 16384
+
 /* ---- shared helpers ---------------------------------------------------- */
 
 static void sheet_corners_free(sheet_corners *c)
@@ -189,7 +197,7 @@ void skalak_energy_forces(skalak_tris *s, const double *x, double kS, double kA,
     double *restrict work = s->work;
     const double ks6 = kS / 6.0, ka6 = kA / 6.0, ks12 = kS / 12.0, ka12 = kA / 12.0;
     double e_sum = 0.0;
-#pragma omp parallel
+#pragma omp parallel if (nt >= SHEET_PARALLEL_MIN_TRIS)
     {
 #pragma omp for simd schedule(simd : static) reduction(+ : e_sum)
         for (int t = 0; t < nt; t++) {
@@ -375,7 +383,7 @@ void bending_energy_forces(bending_hinges *b, const double *x, double kb, double
                      *restrict ninv = nx + 3 * nt;
     double *restrict work = b->work;
     double e_sum = 0.0;
-#pragma omp parallel
+#pragma omp parallel if (nt >= SHEET_PARALLEL_MIN_TRIS)
     {
 #pragma omp for simd schedule(simd : static)
         for (int t = 0; t < nt; t++) {

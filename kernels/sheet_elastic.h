@@ -22,7 +22,8 @@
  *   energy      *energy = E (may be NULL when not wanted).
  *   aliasing    x, force and energy must not overlap.
  *   threads     tuned kernels run an OpenMP parallel region themselves (call
- *               them from serial code); forces do not depend on the thread
+ *               them from serial code; meshes below 16384 triangles run on
+ *               the calling thread); forces do not depend on the thread
  *               count at all (per-element buffers, then a fixed-order vertex
  *               gather), the energy up to rounding (OpenMP reduction).
  *   reentrancy  the structs carry the tuned kernels' scratch buffers, so one

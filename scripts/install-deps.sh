@@ -1,13 +1,13 @@
 #!/bin/sh
 # Install the Debian packages dropsheet needs, if any are missing.
 # Usage: scripts/install-deps.sh [build|bench|meshes|fuzz|figures|all]
-#   build   compiler, OpenMP-built OpenBLAS, LAPACKE (make, make run, make test)
+#   build   compiler, OpenMP-built OpenBLAS, LAPACKE, SuiteSparse CHOLMOD (make, make run, make test)
 #   bench   + hyperfine, gnuplot (make bench, make figures)
 #   meshes  + gmsh (make meshes; running never needs gmsh)
 #   figures + python3-matplotlib, python3-numpy (make fig1 ... fig9, make figures)
 set -eu
 what=${1:-build}
-pkgs="gcc make libopenblas-openmp-dev liblapacke-dev"
+pkgs="gcc make libopenblas-openmp-dev liblapacke-dev libsuitesparse-dev"
 case "$what" in
   build) ;;
   bench) pkgs="$pkgs hyperfine gnuplot-nox" ;;

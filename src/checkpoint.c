@@ -310,6 +310,8 @@ static int io_sheet(ckio *c, droplet_sim *s)
     IO(c, sh->strain);
     io(c, sh->fixed, n3);
     io(c, s->xsheet_old, n3 * sizeof(double));
+    io(c, s->xsheet_inc, 2 * n3 * sizeof(double));
+    io(c, s->sheet_inc_dt, sizeof s->sheet_inc_dt);
     io(c, s->fsheet, n3 * sizeof(double));
     IO(c, w->factor_valid);
     io(c, w->frozen_factored, n3);
@@ -319,6 +321,10 @@ static int io_sheet(ckio *c, droplet_sim *s)
     io(c, w->chol.D, 9 * (size_t)w->chol.nb * sizeof(double));
     io(c, w->f, n3 * sizeof(double));
     io(c, w->step, n3 * sizeof(double));
+    /* CHOLMOD's factor is not in the block storage (that holds the matrix it
+     * factored): factor it again, the same factor bit for bit */
+    if (!c->bad && c->reading && w->factor_valid && sparse_chol_restored(&w->chol))
+        return -1;
     return c->bad ? -1 : 0;
 }
 

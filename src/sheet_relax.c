@@ -132,6 +132,11 @@ void sheet_solver_free(sheet_solver *w)
     free(w->frozen);
     free(w->frozen_factored);
     free(w->n_ref);
+    free(w->qn_s);
+    free(w->qn_y);
+    free(w->qn_rho);
+    free(w->x_prev);
+    free(w->f_prev);
     memset(w, 0, sizeof *w);
 }
 
@@ -154,8 +159,14 @@ int sheet_solver_init(sheet_solver *w, sheet_sim *s, int chol_method, ds_err *er
     w->frozen = malloc(n3);
     w->frozen_factored = malloc(n3);
     w->n_ref = malloc((size_t)3 * s->nt * sizeof *w->n_ref);
+    w->qn_s = malloc(SHEET_QN_PAIRS * n3 * sizeof *w->qn_s);
+    w->qn_y = malloc(SHEET_QN_PAIRS * n3 * sizeof *w->qn_y);
+    w->qn_rho = malloc(SHEET_QN_PAIRS * sizeof *w->qn_rho);
+    w->x_prev = malloc(n3 * sizeof *w->x_prev);
+    w->f_prev = malloc(n3 * sizeof *w->f_prev);
     if (!w->step || !w->x_try || !w->f_try || !w->f || !w->frozen || !w->frozen_factored ||
-        !w->n_ref || matrix_graph(s, &w->adj_start, &w->adj)) {
+        !w->n_ref || !w->qn_s || !w->qn_y || !w->qn_rho || !w->x_prev || !w->f_prev ||
+        matrix_graph(s, &w->adj_start, &w->adj)) {
         sheet_solver_free(w);
         return ds_fail(err, DS_ENUMERIC, "sheet_relax: out of memory");
     }
@@ -173,7 +184,7 @@ int sheet_solver_init(sheet_solver *w, sheet_sim *s, int chol_method, ds_err *er
 
 sheet_relax_opts sheet_relax_opts_default(void)
 {
-    sheet_relax_opts o = {1e-8, 0.0, 100, 1, NULL, NULL, 1};
+    sheet_relax_opts o = {1e-8, 0.0, 100, 1, NULL, NULL, 1, NULL, 0.0};
     return o;
 }
 
@@ -239,6 +250,15 @@ static int folded(sheet_solver *w, const double *x)
     return fold;
 }
 
+/* A new factor of the matrix at s->x for the current mask. */
+static void factor_made(sheet_solver *w, const sheet_relax_stats *st)
+{
+    w->factor_valid = 1;
+    memcpy(w->frozen_factored, w->frozen, (size_t)3 * w->s->nv);
+    w->qn_fresh_from = st->iterations;
+    w->qn_excess = 0.0;
+}
+
 /* The factorisation and the solve, timed. */
 static int timed_factor(sheet_solver *w)
 {
@@ -259,8 +279,7 @@ static int factorize(sheet_solver *w, sheet_relax_stats *st)
         double dmax = assemble_newton_matrix(w, s->x, mu);
         st->factorizations++;
         if (timed_factor(w) == 0) {
-            w->factor_valid = 1;
-            memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
+            factor_made(w, st);
             return 0;
         }
         mu = mu == 0.0 ? 1e-10 * dmax : 100.0 * mu;
@@ -269,15 +288,27 @@ static int factorize(sheet_solver *w, sheet_relax_stats *st)
     return -1;
 }
 
-/* step = H^-1 (f + f_ext) on the free components, with the current factor. */
-static void solve_step(sheet_solver *w, const double *f_ext)
+/* v <- H^-1 v with the current factor (v zero on frozen components). */
+static void apply_factor(sheet_solver *w, double *v)
+{
+    double t0 = omp_get_wtime();
+    sparse_chol_solve(&w->chol, v);
+    w->prof.t_solve += omp_get_wtime() - t0;
+}
+
+/* step = f + f_ext on the free components, 0 on the frozen ones. */
+static void net_force(sheet_solver *w, const double *f_ext)
 {
     sheet_sim *s = w->s;
     for (int i = 0; i < 3 * s->nv; i++)
         w->step[i] = w->frozen[i] ? 0.0 : w->f[i] + (f_ext ? f_ext[i] : 0.0);
-    double t0 = omp_get_wtime();
-    sparse_chol_solve(&w->chol, w->step);
-    w->prof.t_solve += omp_get_wtime() - t0;
+}
+
+/* step = H^-1 (f + f_ext) on the free components, with the current factor. */
+static void solve_step(sheet_solver *w, const double *f_ext)
+{
+    net_force(w, f_ext);
+    apply_factor(w, w->step);
 }
 
 /* Backtracking line search along w->step from s->x (energy E, residual r),
@@ -342,8 +373,7 @@ static int levenberg_step(sheet_solver *w, const double *f_ext, double *E, doubl
         st->factorizations++;
         w->factor_valid = 0;
         if (timed_factor(w) == 0) {
-            w->factor_valid = 1;
-            memcpy(w->frozen_factored, w->frozen, (size_t)3 * s->nv);
+            factor_made(w, st);
             solve_step(w, f_ext);
             int bt = st->backtracks;
             if (line_search(w, f_ext, E, Es, r, 4, st) == 0) {
@@ -362,19 +392,143 @@ static int levenberg_step(sheet_solver *w, const double *f_ext, double *E, doubl
     }
 }
 
-/* A chord step with the kept factor: one trial at full length.  The factor
- * stays in use only while it at least halves the residual. */
-static void chord_step(sheet_solver *w, const double *f_ext, double *E, double *Es,
-                       sheet_relax_stats *st)
+/* ---- quasi-Newton steps with the kept factor ---- */
+
+/* The assembly of the Newton matrix (element Hessians, their projections,
+ * the scatter into the factor's storage) in solves of its factor:
+ * measured 10-20 ms against 1.3-2 ms on the coarse sheet. */
+#define SHEET_ASSEMBLY_SOLVES 8.0
+
+static double dot_free(const sheet_solver *w, const double *a, const double *b)
+{
+    double d = 0.0;
+    for (int i = 0; i < 3 * w->s->nv; i++)
+        if (!w->frozen[i])
+            d += a[i] * b[i];
+    return d;
+}
+
+/* Remember the point before a step (x_prev, f_prev) ... */
+static void qn_mark(sheet_solver *w)
+{
+    const size_t n3 = (size_t)3 * w->s->nv;
+    memcpy(w->x_prev, w->s->x, n3 * sizeof *w->x_prev);
+    memcpy(w->f_prev, w->f, n3 * sizeof *w->f_prev);
+}
+
+/* ... and after it the secant pair s = x - x_prev, y = f_prev - f (the
+ * gradient's change; f_ext cancels), kept if its curvature s.y is positive. */
+static void qn_record(sheet_solver *w)
+{
+    const int n3 = 3 * w->s->nv;
+    double *S = w->qn_s + (size_t)w->qn_head * n3, *Y = w->qn_y + (size_t)w->qn_head * n3;
+    for (int i = 0; i < n3; i++) {
+        S[i] = w->frozen[i] ? 0.0 : w->s->x[i] - w->x_prev[i];
+        Y[i] = w->frozen[i] ? 0.0 : w->f_prev[i] - w->f[i];
+    }
+    double sy = dot_free(w, S, Y), yy = dot_free(w, Y, Y);
+    if (!(sy > 1e-12 * sqrt(yy * dot_free(w, S, S))))
+        return;
+    w->qn_rho[w->qn_head] = 1.0 / sy;
+    w->qn_head = (w->qn_head + 1) % SHEET_QN_PAIRS;
+    if (w->qn_count < SHEET_QN_PAIRS)
+        w->qn_count++;
+}
+
+/* What a new factor costs, in solves of it. */
+static double factor_worth(const sheet_solver *w)
+{
+    return sparse_chol_factor_over_solve(&w->chol) + SHEET_ASSEMBLY_SOLVES;
+}
+
+/* A call converged without a new factor: its iterations beyond those of
+ * the call that made the factor (counted from the factorisation) add up;
+ * once that excess is worth a factorisation, the next call makes a new
+ * one.  Without this the factor aged until single steps stalled: 4
+ * iterations per call after a factorisation, 7-9 twenty calls later. */
+static void factor_aged(sheet_solver *w, const sheet_relax_stats *st)
+{
+    if (st->factorizations > 0) {
+        w->qn_fresh_iters = st->iterations - w->qn_fresh_from;
+        return;
+    }
+    w->qn_excess += fmax(0.0, st->iterations - w->qn_fresh_iters);
+    if (w->qn_excess > factor_worth(w))
+        w->factor_valid = 0;
+}
+
+/* step = the L-BFGS direction (two-loop recursion) from the net force,
+ * with H^-1 of the kept factor as the initial inverse Hessian. */
+static void qn_direction(sheet_solver *w, const double *f_ext)
+{
+    const int n3 = 3 * w->s->nv, m = w->qn_count;
+    double a[SHEET_QN_PAIRS];
+    net_force(w, f_ext);
+    for (int k = 0; k < m; k++) { /* newest to oldest */
+        int j = (w->qn_head - 1 - k + 2 * SHEET_QN_PAIRS) % SHEET_QN_PAIRS;
+        const double *S = w->qn_s + (size_t)j * n3, *Y = w->qn_y + (size_t)j * n3;
+        a[k] = w->qn_rho[j] * dot_free(w, S, w->step);
+        for (int i = 0; i < n3; i++)
+            w->step[i] -= a[k] * Y[i];
+    }
+    apply_factor(w, w->step);
+    for (int k = m - 1; k >= 0; k--) { /* oldest to newest */
+        int j = (w->qn_head - 1 - k + 2 * SHEET_QN_PAIRS) % SHEET_QN_PAIRS;
+        const double *S = w->qn_s + (size_t)j * n3, *Y = w->qn_y + (size_t)j * n3;
+        double b = w->qn_rho[j] * dot_free(w, Y, w->step);
+        for (int i = 0; i < n3; i++)
+            w->step[i] += (a[k] - b) * S[i];
+    }
+}
+
+/* A quasi-Newton step with the kept factor (one solve; before this,
+ * chord steps: the factor alone, which converge only linearly, 0.3-0.5 per
+ * step on the clamped sheet under the droplet, and were dropped when a step
+ * did not halve the residual).  The factor stays in use while the steps
+ * converge fast enough to be cheaper than a new one: it is dropped when
+ * the line search fails (two trials), when the residual did not fall by
+ * 10 %, or when at the last step's rate the tolerance tol is further away
+ * than a factorisation costs in solves (the analysis's flop ratio plus the
+ * assembly, ~70 on the coarse sheet) or than half the iterations left
+ * (max_left: a call must not run out of them). */
+static void qn_step(sheet_solver *w, const double *f_ext, double tol, int max_left, double *E,
+                    double *Es, sheet_relax_stats *st)
 {
     double r = residual(w, w->f, f_ext), r_new = r;
-    solve_step(w, f_ext);
-    if (line_search(w, f_ext, E, Es, &r_new, 1, st) == 0) {
+    qn_direction(w, f_ext);
+    qn_mark(w);
+    int ok = line_search(w, f_ext, E, Es, &r_new, 2, st) == 0;
+    if (ok) {
+        qn_record(w);
         st->iterations++;
         st->chord_steps++;
     }
-    if (!(r_new <= 0.5 * r))
+    double rate = r > 0.0 ? r_new / r : 0.0;
+    double worth = fmin(factor_worth(w), 0.5 * max_left);
+    if (!ok || !(rate <= 0.9) || (r_new > tol && log(tol / r_new) / log(rate) > worth))
         w->factor_valid = 0;
+}
+
+/* Start from s->x + scale dx (free components) instead of s->x if that has
+ * the lower energy and folds no triangle (s->x, w->f, *E, *Es then the
+ * guess's).  Returns 1 if taken. */
+static int try_guess(sheet_solver *w, const double *dx, double scale, const double *f_ext,
+                     double *E, double *Es)
+{
+    sheet_sim *s = w->s;
+    const int n3 = 3 * s->nv;
+    for (int i = 0; i < n3; i++)
+        w->x_try[i] = s->x[i] + (w->frozen[i] ? 0.0 : scale * dx[i]);
+    if (folded(w, w->x_try))
+        return 0;
+    double Eg_s, Eg = total_energy(w, w->x_try, f_ext, w->f_try, &Eg_s);
+    if (!(Eg < *E))
+        return 0;
+    memcpy(s->x, w->x_try, (size_t)n3 * sizeof *s->x);
+    memcpy(w->f, w->f_try, (size_t)n3 * sizeof *w->f);
+    *E = Eg;
+    *Es = Eg_s;
+    return 1;
 }
 
 int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
@@ -388,9 +542,13 @@ int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
     const size_t n3 = (size_t)3 * s->nv;
     for (size_t i = 0; i < n3; i++)
         w->frozen[i] = s->fixed[i] || (hold && hold[i]);
+    if (memcmp(w->frozen, w->frozen_factored, n3))
+        w->qn_count = w->qn_head = 0; /* secant pairs of another mask */
     w->prox_c = o.prox_x ? o.prox_c : NULL;
     w->prox_x = o.prox_x;
     double Es, E = total_energy(w, s->x, f_ext, w->f, &Es);
+    if (o.dx_guess)
+        st.guess_taken = try_guess(w, o.dx_guess, o.dx_scale, f_ext, &E, &Es);
     st.energy_start = E;
     int rc = DS_OK, levenberg = o.levenberg;
     for (;;) {
@@ -413,11 +571,14 @@ int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
             break;
         }
         if (o.reuse_factor && w->factor_valid && !memcmp(w->frozen, w->frozen_factored, n3)) {
-            chord_step(w, f_ext, &E, &Es, &st);
+            qn_step(w, f_ext, fmax(o.atol, o.rtol * st.f_scale), o.max_iter - st.iterations, &E,
+                    &Es, &st);
             continue;
         }
+        qn_mark(w);
         if (levenberg) {
             if (levenberg_step(w, f_ext, &E, &Es, &r, &st) == 0) {
+                qn_record(w);
                 st.iterations++;
                 continue;
             }
@@ -433,9 +594,12 @@ int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
                          "sheet_relax: line search found no lower energy (|f| = %.3g)", r);
             break;
         }
+        qn_record(w);
         st.iterations++;
     }
     w->prox_c = w->prox_x = NULL;
+    if (rc == DS_OK && w->factor_valid)
+        factor_aged(w, &st);
     st.energy = E;
     if (st.iterations == 0)
         st.max_energy_rise = 0.0;
@@ -445,6 +609,7 @@ int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
     w->prof.factorizations += st.factorizations;
     w->prof.chord_steps += st.chord_steps;
     w->prof.backtracks += st.backtracks;
+    w->prof.guesses_taken += st.guess_taken;
     w->prof.t_total += st.wall_s;
     if (stats)
         *stats = st;

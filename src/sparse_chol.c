@@ -218,6 +218,14 @@ static int symbolic(sparse_chol *ch, const int *adj_start, const int *adj)
         }
     }
     ch->nnz = nnz;
+    /* right-looking count: column c of L (3 cnt + 2 below the diagonal at
+     * most) updates the trailing matrix with c^2 multiply-adds */
+    ch->factor_flops = 0.0;
+    for (int j = 0; j < n; j++)
+        for (int c = 0; c < 3; c++) {
+            double below = 3.0 * (ch->colptr[j + 1] - ch->colptr[j]) + 2 - c;
+            ch->factor_flops += below * below + 2 * below;
+        }
     rc = 0;
 out:
     free(perm), free(flag), free(head), free(next), free(tmp);
@@ -422,4 +430,17 @@ int sparse_chol_times(const sparse_chol *ch, const double *x, double *y, int abs
     }
     free(vert);
     return 0;
+}
+
+int sparse_chol_restored(sparse_chol *ch)
+{
+    return ch->method == SPARSE_CHOL_CHOLMOD ? sparse_chol_cm_factor(ch) : 0;
+}
+
+double sparse_chol_factor_over_solve(const sparse_chol *ch)
+{
+    double lnz = ch->method == SPARSE_CHOL_CHOLMOD ? sparse_chol_cm_entries(ch)
+                                                    : 9.0 * ch->nnz + 6.0 * ch->nb;
+    double fl = ch->method == SPARSE_CHOL_CHOLMOD ? sparse_chol_cm_flops(ch) : ch->factor_flops;
+    return lnz > 0 ? fl / (4.0 * lnz) : 1.0;
 }

@@ -134,6 +134,16 @@ out:
     return rc;
 }
 
+double sparse_chol_cm_entries(const sparse_chol *ch)
+{
+    return ch->cm && ch->cm->L ? ch->cm->c.lnz : 0.0;
+}
+
+double sparse_chol_cm_flops(const sparse_chol *ch)
+{
+    return ch->cm && ch->cm->L ? ch->cm->c.fl : 0.0;
+}
+
 int sparse_chol_cm_factor(sparse_chol *ch)
 {
     struct sparse_chol_cm *cm = ch->cm;

@@ -130,6 +130,8 @@ void droplet_sim_free(droplet_sim *s)
     free(s->xsheet_old);
     free(s->sheet_prox);
     free(s->xsheet_sub);
+    free(s->xsheet_inc);
+    free(s->xsheet_pred);
     free(s->nbase);
     constraints_free(&s->cons);
     enhanced_system_free(&s->es);

@@ -244,8 +244,13 @@ static void warm_started_relax_is_fast(int fine)
         worst = fmax(worst, st.residual / st.f_scale);
     }
     /* timing is printed, not tested (shared machine): the check is that a
-     * warm start needs few Newton iterations and reaches the tolerance */
-    check(it_max <= 10 && worst <= 1e-8, "warm_started_relax_is_fast",
+     * warm start needs few iterations and reaches the tolerance.  Since the
+     * quasi-Newton steps with the kept factor (one solve each) the solver
+     * trades a factorisation for a few more of them where that is cheaper:
+     * coarse, 4 iterations with 1 factorisation before, 11 with none after
+     * (0.010 -> 0.004 s per step); so at most 12 iterations and at most one
+     * factorisation in all. */
+    check(it_max <= 12 && n_fact <= 1 && worst <= 1e-8, "warm_started_relax_is_fast",
           "%s (nv %d, L blocks %d): cold stretch %d steps %.3f s; load on %d steps %.3f s "
           "(dz_c %.4f); %d warm steps: <= %d iterations, %d factorisations in all, %.4f s each, "
           "rel |f| <= %.1e",
