@@ -14,7 +14,7 @@
 enum { SPARSE_CHOL_OWN = 0, SPARSE_CHOL_CHOLMOD = 1 };
 /* The one of the runs (--sheet-solver): the faster on the default and fine
  * sheets (docs/model.md, "Why the sheet is quasi-static, and how"). */
-#define SPARSE_CHOL_DEFAULT SPARSE_CHOL_OWN
+#define SPARSE_CHOL_DEFAULT SPARSE_CHOL_CHOLMOD
 
 /* Sparse Cholesky factor in 3x3 blocks, one block per pair of vertices
  * (src/sparse_chol.c): nested-dissection order, left-looking factorisation. */

@@ -321,6 +321,16 @@ static int io_sheet(ckio *c, droplet_sim *s)
     io(c, w->chol.D, 9 * (size_t)w->chol.nb * sizeof(double));
     io(c, w->f, n3 * sizeof(double));
     io(c, w->step, n3 * sizeof(double));
+    /* the quasi-Newton memory and the Levenberg shift, kept from call to call */
+    io(c, w->qn_s, SHEET_QN_PAIRS * n3 * sizeof(double));
+    io(c, w->qn_y, SHEET_QN_PAIRS * n3 * sizeof(double));
+    io(c, w->qn_rho, SHEET_QN_PAIRS * sizeof(double));
+    IO(c, w->qn_count);
+    IO(c, w->qn_head);
+    IO(c, w->qn_fresh_from);
+    IO(c, w->qn_fresh_iters);
+    IO(c, w->qn_excess);
+    IO(c, w->lm_mu);
     /* CHOLMOD's factor is not in the block storage (that holds the matrix it
      * factored): factor it again, the same factor bit for bit */
     if (!c->bad && c->reading && w->factor_valid && sparse_chol_restored(&w->chol))
