@@ -29,6 +29,14 @@ for mesh in drop_coarse drop_fine; do
   done
 done
 
+# ---- the sheet's sparse Cholesky: own against CHOLMOD (src/sparse_chol*.c) ----
+# sheet_chol.jsonl  one line per sheet: factor + solve of the same Newton
+#                   matrix, best of 3, interleaved (bench/bench_sheet_chol.c;
+#                   both are serial: CHOLMOD runs its BLAS on one thread)
+"$build/bench/bench_sheet_chol" 3 sheet_g2i sheet_r2 sheet_r2f sheet_g4i > "$out/sheet_chol.jsonl.tmp"
+mv "$out/sheet_chol.jsonl.tmp" "$out/sheet_chol.jsonl"
+echo "sheet Cholesky: $(cat "$out/sheet_chol.jsonl")"
+
 # ---- time per step of the dynamics (src/step.c), with its breakdown ----
 DROPSHEET=./bin/dropsheet sh bench/bench_step.sh
 

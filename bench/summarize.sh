@@ -39,6 +39,25 @@ num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
       "$(awk -v a="$ts" -v b="$dg" 'BEGIN{ if (b > 0) print a / b; else print 0 }')" "$nr" "$((nf + nr))" \
       "$(awk -v a="$gi" -v b="$nr" 'BEGIN{ if (b > 0) printf "%.1f", a / b; else printf "0" }')"
   done
+  if [ -f "$out/sheet_chol.jsonl" ]; then
+    echo
+    echo "## The sheet's sparse Cholesky: own against CHOLMOD, same matrix (bench/bench_sheet_chol.c)"
+    echo
+    echo "The Newton matrix of the clamped sheet at a droplet-like state, factor + one solve,"
+    echo "best of 3, the two interleaved in one process; analyse: once per run."
+    echo
+    echo "| sheet | n | own analyse | CHOLMOD analyse | own factor | CHOLMOD factor | own solve | CHOLMOD solve | own / CHOLMOD (factor+solve) | entries of L own / CHOLMOD |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    while IFS= read -r l; do
+      f="$out/.sheet_chol_line"; echo "$l" > "$f"
+      printf "| %s | %s | %.4f | %.4f | %.4f | %.4f | %.5f | %.5f | %.2f | %.2e / %.2e |\n" \
+        "$(sed -n 's/.*"mesh": *"\([^"]*\)".*/\1/p' "$f")" "$(num n "$f")" "$(num own_analyse_s "$f")" \
+        "$(num cholmod_analyse_s "$f")" "$(num own_factor_s "$f")" "$(num cholmod_factor_s "$f")" \
+        "$(num own_solve_s "$f")" "$(num cholmod_solve_s "$f")" "$(num own_over_cholmod "$f")" \
+        "$(num own_factor_entries "$f")" "$(num cholmod_factor_entries "$f")"
+      rm -f "$f"
+    done < "$out/sheet_chol.jsonl"
+  fi
   if [ -f "$out/make_run_default.json" ]; then
     echo
     echo "Default scene (make run's command), one run: $(num mean "$out/make_run_default.json") s"

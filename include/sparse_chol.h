@@ -70,8 +70,20 @@ const char *sparse_chol_method_name(int method);
 /* ---- module internals ---- */
 
 /* The stored block of L (or of the matrix before factorisation) at
- * elimination row r > column c; the pattern must contain it. */
-double *sparse_chol_block(const sparse_chol *ch, int r, int c);
+ * elimination row r > column c; the pattern must contain it.  Inline: the
+ * CHOLMOD back end reads the storage too, and does not call back. */
+static inline double *sparse_chol_block(const sparse_chol *ch, int r, int c)
+{
+    int lo = ch->colptr[c], hi = ch->colptr[c + 1] - 1;
+    while (lo < hi) { /* the pattern contains r: plain bisection */
+        int mid = (lo + hi) / 2;
+        if (ch->rowidx[mid] < r)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return ch->L + 9 * lo;
+}
 /* The CHOLMOD back end (src/sparse_chol_cholmod.c). */
 int sparse_chol_cm_init(sparse_chol *ch, const int *adj_start, const int *adj);
 void sparse_chol_cm_free(sparse_chol *ch);

@@ -283,19 +283,6 @@ void sparse_chol_zero(sparse_chol *ch)
     memset(ch->D, 0, (size_t)9 * ch->nb * sizeof *ch->D);
 }
 
-double *sparse_chol_block(const sparse_chol *ch, int r, int c)
-{
-    int lo = ch->colptr[c], hi = ch->colptr[c + 1] - 1;
-    while (lo < hi) { /* the pattern contains r: plain bisection */
-        int mid = (lo + hi) / 2;
-        if (ch->rowidx[mid] < r)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return ch->L + 9 * lo;
-}
-
 /* Block (row vertex a, column vertex b) of the symmetric matrix; only the
  * lower triangle in elimination order is stored, so the caller passes every
  * ordered pair and the upper ones are dropped here. */

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "params.h"
+#include "sparse_chol.h"
 #include "testutil.h"
 
 #define MAXARG 32
@@ -43,6 +44,8 @@ static void bad_values_are_rejected(void)
     rejects("non_numeric", "run --protocol clamped --theta-eq abc", "--theta-eq");
     rejects("nan_value", "run --protocol clamped --strain nan", "--strain");
     rejects("unknown_protocol", "run --protocol bouncy", "--protocol");
+    rejects("unknown_sheet_solver", "run --protocol clamped --sheet-solver umfpack",
+            "--sheet-solver");
     rejects("unknown_lateral", "run --protocol uniaxial --lateral loose", "--lateral");
     rejects("zero_thickness", "run --protocol clamped --thickness 0", "--thickness");
     rejects("negative_thickness", "run --protocol clamped --thickness -0.01", "--thickness");
@@ -112,6 +115,13 @@ static void good_lines_parse(const char *self)
               p.protocol == PROTO_CLAMPED && strcmp(p.drop_mesh, "meshes/drop_coarse.msh") == 0,
           "bench_line_parses", "rc %d steps %d protocol %s", rc, p.steps,
           params_protocol_name(p.protocol));
+
+    rc = parse_line("run --protocol clamped", &p, &err);
+    int sheet_default = p.sheet_solver;
+    rc |= parse_line("run --protocol clamped --sheet-solver own", &p, &err);
+    check(rc == DS_OK && sheet_default == SPARSE_CHOL_CHOLMOD && p.sheet_solver == SPARSE_CHOL_OWN,
+          "sheet_solver_parses", "rc %d, default %s, given own: %s", rc,
+          sparse_chol_method_name(sheet_default), sparse_chol_method_name(p.sheet_solver));
 
     rc = parse_line("run --protocol tension --tension 3.5 --theta-eq 10", &p, &err);
     check(rc == DS_OK && p.tension == 3.5 && p.theta_eq_deg == 10.0, "tension_line_parses",
