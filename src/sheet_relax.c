@@ -399,12 +399,13 @@ static int levenberg_step(sheet_solver *w, const double *f_ext, double *E, doubl
  * measured 10-20 ms against 1.3-2 ms on the coarse sheet. */
 #define SHEET_ASSEMBLY_SOLVES 8.0
 
-static double dot_free(const sheet_solver *w, const double *a, const double *b)
+/* The quasi-Newton vectors (pairs, directions) are zero on the frozen
+ * components, so their dot products need no mask. */
+static double dot(const sheet_solver *w, const double *a, const double *b)
 {
     double d = 0.0;
     for (int i = 0; i < 3 * w->s->nv; i++)
-        if (!w->frozen[i])
-            d += a[i] * b[i];
+        d += a[i] * b[i];
     return d;
 }
 
@@ -426,8 +427,8 @@ static void qn_record(sheet_solver *w)
         S[i] = w->frozen[i] ? 0.0 : w->s->x[i] - w->x_prev[i];
         Y[i] = w->frozen[i] ? 0.0 : w->f_prev[i] - w->f[i];
     }
-    double sy = dot_free(w, S, Y), yy = dot_free(w, Y, Y);
-    if (!(sy > 1e-12 * sqrt(yy * dot_free(w, S, S))))
+    double sy = dot(w, S, Y), yy = dot(w, Y, Y);
+    if (!(sy > 1e-12 * sqrt(yy * dot(w, S, S))))
         return;
     w->qn_rho[w->qn_head] = 1.0 / sy;
     w->qn_head = (w->qn_head + 1) % SHEET_QN_PAIRS;
@@ -467,7 +468,7 @@ static void qn_direction(sheet_solver *w, const double *f_ext)
     for (int k = 0; k < m; k++) { /* newest to oldest */
         int j = (w->qn_head - 1 - k + 2 * SHEET_QN_PAIRS) % SHEET_QN_PAIRS;
         const double *S = w->qn_s + (size_t)j * n3, *Y = w->qn_y + (size_t)j * n3;
-        a[k] = w->qn_rho[j] * dot_free(w, S, w->step);
+        a[k] = w->qn_rho[j] * dot(w, S, w->step);
         for (int i = 0; i < n3; i++)
             w->step[i] -= a[k] * Y[i];
     }
@@ -475,7 +476,7 @@ static void qn_direction(sheet_solver *w, const double *f_ext)
     for (int k = m - 1; k >= 0; k--) { /* oldest to newest */
         int j = (w->qn_head - 1 - k + 2 * SHEET_QN_PAIRS) % SHEET_QN_PAIRS;
         const double *S = w->qn_s + (size_t)j * n3, *Y = w->qn_y + (size_t)j * n3;
-        double b = w->qn_rho[j] * dot_free(w, Y, w->step);
+        double b = w->qn_rho[j] * dot(w, Y, w->step);
         for (int i = 0; i < n3; i++)
             w->step[i] += (a[k] - b) * S[i];
     }
