@@ -50,6 +50,9 @@ typedef struct sheet_solver {
     double *qn_s, *qn_y;   /* SHEET_QN_PAIRS x 3 nv: x and -f differences */
     double *qn_rho;        /* SHEET_QN_PAIRS: 1 / (s . y) */
     int qn_count, qn_head; /* pairs held, slot of the next one */
+    int qn_stall;          /* steps in a row that cut the residual < 10 % */
+    int qn_steps;          /* quasi-Newton steps of this call with this factor, */
+    double qn_r0;          /* from this residual */
     int qn_fresh_from;     /* the call's iteration at the factorisation */
     int qn_fresh_iters;    /* iterations of that call after it */
     double qn_excess;      /* iterations of later calls beyond that */

@@ -256,6 +256,7 @@ static void factor_made(sheet_solver *w, const sheet_relax_stats *st)
     w->factor_valid = 1;
     memcpy(w->frozen_factored, w->frozen, (size_t)3 * w->s->nv);
     w->qn_fresh_from = st->iterations;
+    w->qn_steps = 0;
     w->qn_excess = 0.0;
 }
 
@@ -487,11 +488,13 @@ static void qn_direction(sheet_solver *w, const double *f_ext)
  * step on the clamped sheet under the droplet, and were dropped when a step
  * did not halve the residual).  The factor stays in use while the steps
  * converge fast enough to be cheaper than a new one: it is dropped when
- * the line search fails (two trials), when the residual did not fall by
- * 10 %, or when at the last step's rate the tolerance tol is further away
- * than a factorisation costs in solves (the analysis's flop ratio plus the
- * assembly, ~70 on the coarse sheet) or than half the iterations left
- * (max_left: a call must not run out of them). */
+ * the line search fails (two trials), when two steps in a row did not cut
+ * the residual by 10 % (one may raise it: an L-BFGS step lowers the energy,
+ * not always the largest force), or when at the last step's rate the
+ * tolerance tol is further away than a factorisation costs in solves (the
+ * analysis's flop ratio plus the assembly, ~70 on the coarse sheet) or
+ * than 3/4 of the iterations left (max_left: a call must not run out of
+ * them; a fresh factor converges in 3-5). */
 static void qn_step(sheet_solver *w, const double *f_ext, double tol, int max_left, double *E,
                     double *Es, sheet_relax_stats *st)
 {
@@ -505,8 +508,15 @@ static void qn_step(sheet_solver *w, const double *f_ext, double tol, int max_le
         st->chord_steps++;
     }
     double rate = r > 0.0 ? r_new / r : 0.0;
-    double worth = fmin(factor_worth(w), 0.5 * max_left);
-    if (!ok || !(rate <= 0.9) || (r_new > tol && log(tol / r_new) / log(rate) > worth))
+    double worth = fmin(factor_worth(w), 0.75 * max_left);
+    w->qn_stall = rate <= 0.9 ? 0 : w->qn_stall + 1;
+    if (w->qn_steps++ == 0)
+        w->qn_r0 = r;
+    /* the rate predicted from all of this call's steps with this factor:
+     * L-BFGS accelerates, one step's rate is pessimistic */
+    double mean_rate = pow(r_new / w->qn_r0, 1.0 / w->qn_steps);
+    if (!ok || w->qn_stall >= 2 ||
+        (mean_rate < 1.0 && r_new > tol && log(tol / r_new) / log(mean_rate) > worth))
         w->factor_valid = 0;
 }
 
@@ -545,6 +555,7 @@ int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
         w->frozen[i] = s->fixed[i] || (hold && hold[i]);
     if (memcmp(w->frozen, w->frozen_factored, n3))
         w->qn_count = w->qn_head = 0; /* secant pairs of another mask */
+    w->qn_stall = w->qn_steps = 0;
     w->prox_c = o.prox_x ? o.prox_c : NULL;
     w->prox_x = o.prox_x;
     double Es, E = total_energy(w, s->x, f_ext, w->f, &Es);
