@@ -94,7 +94,7 @@ typedef struct sheet_relax_opts {
 typedef struct sheet_relax_stats {
     int iterations;        /* steps taken (Newton and chord) */
     int factorizations;    /* of the Newton matrix (shifted retries included) */
-    int chord_steps;       /* steps with a reused factor */
+    int chord_steps;       /* steps with a reused factor (quasi-Newton) */
     int backtracks;        /* step halvings of the line search */
     int shifts;            /* Levenberg shifts needed for the factorisation */
     int guess_taken;       /* opts.dx_guess gave the start */

@@ -331,6 +331,7 @@ static int io_sheet(ckio *c, droplet_sim *s)
     IO(c, w->qn_fresh_iters);
     IO(c, w->qn_excess);
     IO(c, w->lm_mu);
+    IO(c, w->prof); /* the counts of summary.json go on */
     /* CHOLMOD's factor is not in the block storage (that holds the matrix it
      * factored): factor it again, the same factor bit for bit */
     if (!c->bad && c->reading && w->factor_valid && sparse_chol_restored(&w->chol))

@@ -125,7 +125,7 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
         out_json_num(&j, "sheet_relax_calls_per_step", (double)q->calls / steps);
         out_json_num(&j, "sheet_newton_per_step", (double)q->iterations / steps);
         out_json_num(&j, "sheet_factorizations_per_step", (double)q->factorizations / steps);
-        out_json_num(&j, "sheet_chord_steps_per_step", (double)q->chord_steps / steps);
+        out_json_num(&j, "sheet_quasi_newton_per_step", (double)q->chord_steps / steps);
         out_json_num(&j, "sheet_backtracks_per_step", (double)q->backtracks / steps);
         out_json_num(&j, "sheet_warm_starts_per_step", (double)q->guesses_taken / steps);
         out_json_num(&j, "sheet_energy_evals_per_step", (double)q->energy_evals / steps);

@@ -57,15 +57,11 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
         out_json_num(&j, "ripple_smooth_rms", sum->ripple_smooth);
         out_json_num(&j, "ripple_rel", sum->ripple_rel);
         out_json_bool(&j, "wrinkled", sum->wrinkled);
-        /* the sheet step's account of this process (a resumed run: since the resume) */
-        out_json_num(&j, "sheet_wall_s", s->t_sheet);
+        /* the sheet solver's counts over the run (checkpointed; its times:
+         * dropsheet bench) */
         out_json_int(&j, "sheet_newton_iterations", s->solver.prof.iterations);
         out_json_int(&j, "sheet_factorizations", s->solver.prof.factorizations);
-        out_json_int(&j, "sheet_chord_steps", s->solver.prof.chord_steps);
-        out_json_num(&j, "sheet_hessian_s", s->solver.prof.t_assemble);
-        out_json_num(&j, "sheet_factor_s", s->solver.prof.t_factor);
-        out_json_num(&j, "sheet_solve_s", s->solver.prof.t_solve);
-        out_json_num(&j, "sheet_energy_s", s->solver.prof.t_energy);
+        out_json_int(&j, "sheet_quasi_newton_steps", s->solver.prof.chord_steps);
     }
     out_json_num(&j, "contact_radius", sum->contact_radius);
     out_json_num(&j, "contact_line_z", sum->contact_line_z);

@@ -37,7 +37,7 @@ done
 [ "$same" -eq 5 ] && ok=PASS || ok=FAIL
 echo "$ok sheet_failure_files_same_state: $same of 5 files (drop and sheet VTU, series, stress profile, footprint) byte-identical to a run ending after step $st${differ:+; differ:$differ}"
 # summary: every line but the inputs' t_end, status/error and wall time
-strip() { grep -v '"t_end"\|"out_dir"\|"status"\|"error"\|"wall_s"\|"time_per_step_s"\|"factorisations_fresh"\|"solves_reusing_factors"\|"gmres_\|"mixed_\|"rcond"' "$1"; }
+strip() { grep -v '"t_end"\|"out_dir"\|"status"\|"error"\|"wall_s"\|"time_per_step_s"\|"factorisations_fresh"\|"solves_reusing_factors"\|"gmres_\|"mixed_\|"rcond"\|"sheet_newton_iterations"\|"sheet_factorizations"\|"sheet_quasi_newton_steps"' "$1"; }
 # (solver counters count the failed step's solve too, and rcond is the
 # estimate of the last factored matrix, the failed step's: diagnostics of
 # the solver, not of the state)
