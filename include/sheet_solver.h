@@ -73,8 +73,8 @@ typedef struct sheet_relax_opts {
     double rtol;       /* |f|_max < rtol f_scale, f_scale = max(|f_ext|_max,
                           largest internal force component incl. reactions) */
     double atol;       /* or |f|_max < atol */
-    int max_iter;      /* Newton iterations (chord steps included) */
-    int reuse_factor;  /* try chord steps with the last factor first, also
+    int max_iter;      /* Newton iterations (quasi-Newton steps included) */
+    int reuse_factor;  /* quasi-Newton steps with the last factor first, also
                           the previous call's (same mask); 0: plain Newton */
     /* implicit Euler of the sheet's own friction dynamics (NULL: static):
      * adds sum_v (c_v / 2) |x_v - x_ref,v|^2, c_v = xi_sh A_v / dt, so the
@@ -92,7 +92,7 @@ typedef struct sheet_relax_opts {
 } sheet_relax_opts;
 
 typedef struct sheet_relax_stats {
-    int iterations;        /* steps taken (Newton and chord) */
+    int iterations;        /* steps taken (Newton and quasi-Newton) */
     int factorizations;    /* of the Newton matrix (shifted retries included) */
     int chord_steps;       /* steps with a reused factor (quasi-Newton) */
     int backtracks;        /* step halvings of the line search */

@@ -4,14 +4,15 @@
  *
  * The Newton matrix (element matrices: sheet_hessian.c) is positive
  * semi-definite by construction; prescribed and held components become
- * identity rows.  It is factored by the block sparse Cholesky of
- * sparse_chol.c; if that fails (a singular direction) a Levenberg shift is
- * added.  A step is accepted by an Armijo test on F_sh - f_ext.x, so the
+ * identity rows.  It is factored by the sparse Cholesky of sparse_chol.h
+ * (own or CHOLMOD); if that fails (a singular direction) a Levenberg shift
+ * is added.  A step is accepted by an Armijo test on F_sh - f_ext.x, so the
  * energy never rises (beyond rounding, where energy differences are noise
  * and a falling residual decides).  The last factor is kept: the next
- * iteration, or the next call (the droplet's next step), first tries a
- * chord step with it, which costs one solve instead of a factorisation and
- * is kept only if it reduces the residual at least twofold. */
+ * iterations, also of the next call (the droplet's next step), are
+ * quasi-Newton (L-BFGS) steps with it as the initial inverse Hessian, one
+ * solve each instead of a factorisation, until a cost rule (qn_step,
+ * factor_aged) says a new factor is cheaper. */
 #include "sheet_solver.h"
 
 #include <math.h>
