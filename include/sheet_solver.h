@@ -10,6 +10,22 @@
 #include "sheet.h"
 #include "sparse_chol.h"
 
+/* Where the solver's time goes, accumulated over its calls (printed by
+ * `dropsheet bench`; zero it to start a new account). */
+typedef struct sheet_solver_prof {
+    long calls, iterations, factorizations, chord_steps, backtracks, guesses_taken;
+    long energy_evals;      /* energy + forces (start and line-search trials) */
+    double t_total;         /* in sheet_relax */
+    double t_assemble;      /* Newton matrix: element Hessians into the factor */
+    double t_factor;        /* numeric factorisations */
+    double t_solve;         /* triangular solves */
+    double t_energy;        /* energy + forces (the gradient), fold checks */
+    double t_symbolic;      /* ordering and symbolic analysis (once, at set-up) */
+} sheet_solver_prof;
+
+/* Secant pairs of the quasi-Newton steps (sheet_solver.qn_*). */
+#define SHEET_QN_PAIRS 8
+
 /* The quasi-static solver of one sheet and its work space (src/sheet_relax.c). */
 typedef struct sheet_solver {
     sheet_sim *s;      /* the sheet it solves for (not owned) */
@@ -28,20 +44,37 @@ typedef struct sheet_solver {
     int newton_exact;  /* assemble the exact element Hessians (no projection) */
     double lm_mu;      /* Levenberg-Marquardt shift of the exact Newton matrix,
                           kept from call to call (0: plain Newton) */
+    /* quasi-Newton steps with the kept factor: L-BFGS whose initial inverse
+     * Hessian is the factored Newton matrix, from the secant pairs of the
+     * last SHEET_QN_PAIRS accepted steps (kept from call to call) */
+    double *qn_s, *qn_y;   /* SHEET_QN_PAIRS x 3 nv: x and -f differences */
+    double *qn_rho;        /* SHEET_QN_PAIRS: 1 / (s . y) */
+    int qn_count, qn_head; /* pairs held, slot of the next one */
+    int qn_stall;          /* steps in a row that cut the residual < 10 % */
+    int qn_steps;          /* quasi-Newton steps of this call with this factor, */
+    double qn_r0;          /* from this residual */
+    int qn_fresh_from;     /* the call's iteration at the factorisation */
+    int qn_fresh_iters;    /* iterations of that call after it */
+    double qn_excess;      /* iterations of later calls beyond that */
+    double *x_prev, *f_prev; /* 3 nv: the point before the last step */
+    sheet_solver_prof prof;
 } sheet_solver;
 
 /* Set up the work space of the solver of sheet s (kept by pointer: s must
- * outlive w).  DS_OK, or DS_ENUMERIC (out of memory, w freed). */
-int sheet_solver_init(sheet_solver *w, sheet_sim *s, ds_err *err);
+ * outlive w), its Newton matrix factored by chol_method (SPARSE_CHOL_*).
+ * DS_OK, or DS_ENUMERIC (out of memory, w freed). */
+int sheet_solver_init(sheet_solver *w, sheet_sim *s, int chol_method, ds_err *err);
 void sheet_solver_free(sheet_solver *w);
+/* Zero the account w->prof, but for the set-up's t_symbolic. */
+void sheet_solver_prof_reset(sheet_solver *w);
 
 
 typedef struct sheet_relax_opts {
     double rtol;       /* |f|_max < rtol f_scale, f_scale = max(|f_ext|_max,
                           largest internal force component incl. reactions) */
     double atol;       /* or |f|_max < atol */
-    int max_iter;      /* Newton iterations (chord steps included) */
-    int reuse_factor;  /* try chord steps with the last factor first, also
+    int max_iter;      /* Newton iterations (quasi-Newton steps included) */
+    int reuse_factor;  /* quasi-Newton steps with the last factor first, also
                           the previous call's (same mask); 0: plain Newton */
     /* implicit Euler of the sheet's own friction dynamics (NULL: static):
      * adds sum_v (c_v / 2) |x_v - x_ref,v|^2, c_v = xi_sh A_v / dt, so the
@@ -51,14 +84,20 @@ typedef struct sheet_relax_opts {
     int levenberg;     /* 1: Levenberg-Marquardt steps on the exact Newton
                           matrix first (the projected one if the shift
                           outgrows the matrix); 0: projected Newton only */
+    const double *dx_guess; /* 3 nv or NULL: the start s->x + dx_scale dx_guess
+                          (free components) is tried first, taken if it has
+                          the lower energy and folds no triangle (a warm
+                          start: same minimum, same tolerance) */
+    double dx_scale;
 } sheet_relax_opts;
 
 typedef struct sheet_relax_stats {
-    int iterations;        /* steps taken (Newton and chord) */
+    int iterations;        /* steps taken (Newton and quasi-Newton) */
     int factorizations;    /* of the Newton matrix (shifted retries included) */
-    int chord_steps;       /* steps with a reused factor */
+    int chord_steps;       /* steps with a reused factor (quasi-Newton) */
     int backtracks;        /* step halvings of the line search */
     int shifts;            /* Levenberg shifts needed for the factorisation */
+    int guess_taken;       /* opts.dx_guess gave the start */
     int converged;
     double residual;       /* |f|_max over free components at the end */
     double f_scale;
@@ -70,7 +109,7 @@ typedef struct sheet_relax_stats {
 } sheet_relax_stats;
 
 /* rtol 1e-8, atol 0, max_iter 100, reuse_factor 1, static (no prox),
- * levenberg 1. */
+ * levenberg 1, no guess. */
 sheet_relax_opts sheet_relax_opts_default(void);
 
 /* Bring the free components of s->x (not prescribed by s->fixed, not held
@@ -81,6 +120,28 @@ sheet_relax_opts sheet_relax_opts_default(void);
  * (s->x is then the last accepted, lower-energy state). */
 int sheet_relax(sheet_solver *w, const unsigned char *hold, const double *f_ext,
                 const sheet_relax_opts *opts, sheet_relax_stats *stats, ds_err *err);
+
+/* The Newton matrix of sheet_relax at x into w->chol, not factored:
+ * projected element Hessians, the prescribed components (s->fixed) as
+ * identity rows, prox_c[v] (NULL: none) on the diagonal as the implicit
+ * step's friction term.  For the tests and benchmarks of the factorisation. */
+void sheet_solver_assemble(sheet_solver *w, const double *x, const double *prox_c);
+
+/* The same Newton matrix in the two sparse Cholesky back ends, side by side
+ * (src/sheet_chol_pair.c): the sheet of mesh `path` (clamped, d = 0.02) at a
+ * fixed droplet-like state x (a dimple under the base, a ridge at r = 1, a
+ * radial stretch), with the friction term of the default coarse step.
+ * tests/test_cholmod.c checks that they agree, bench/bench_sheet_chol.c
+ * times them. */
+typedef struct sheet_chol_pair {
+    sheet_sim sh;
+    sheet_solver w[2]; /* [SPARSE_CHOL_OWN], [SPARSE_CHOL_CHOLMOD] */
+    double *prox;      /* nv */
+} sheet_chol_pair;
+int sheet_chol_pair_open(sheet_chol_pair *q, const char *path, ds_err *err);
+/* Assemble the matrix into w[k] (again: the own factor overwrites it). */
+void sheet_chol_pair_assemble(sheet_chol_pair *q, int k);
+void sheet_chol_pair_close(sheet_chol_pair *q);
 
 /* ---- module internals ---- */
 
