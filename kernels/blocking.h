@@ -27,6 +27,9 @@
 #define DENSE_LU_NB_S 256
 #define DENSE_LU_COLS_S 1024
 #define DENSE_LU_LEAF 8
+/* Below this order the tuned LU runs on the calling thread only: waking a
+ * second thread for a few short tasks does not pay (docs/kernels.md). */
+#define DENSE_LU_MIN_PAR 256
 /* The update multiplies by L11^-1 (a GEMM) instead of solving with L11 (a
  * TRSM) while max |L11^-1| stays below this; the residual of U12 then grows
  * at most by |L11^-1||L11| <= NB * DENSE_LU_INV_GROWTH over the TRSM's. */

@@ -261,52 +261,136 @@ static int LU_S(column_tasks)(int rest, int n, int nb, int *bound)
     return nt;
 }
 
-/* Blocked right-looking LU with look-ahead depth one.  Step k: thread 0
- * updates the next panel's columns and factors that panel while all threads
- * (thread 0 once it is done) share the rest of the trailing update in column
- * tasks.  Each OpenBLAS call runs on one thread (it does inside an active
- * parallel region), so the panel factorisation overlaps the update instead
- * of serialising the machine.  Panels and tasks do not depend on the thread
- * count, so neither do the factors. */
+/* The same factorisation without tasks or scratch (L11 by TRSM), on the
+ * calling thread: only where the task schedule's memory could not be had. */
+static int LU_S(getrf_plain)(int n, LU_T *A, int lda, int *piv)
+{
+    const int nb = LU_S(panel_width)(n);
+    int np = (n + nb - 1) / nb, info = 0;
+    for (int k = 0; k < np; k++) {
+        int k0 = k * nb, kb = n - k0 < nb ? n - k0 : nb;
+        LU_S(factor_panel)(n, A, lda, piv, k0, kb, &info, NULL);
+        if (k0 + kb < n)
+            LU_S(update)(n, A, lda, piv, k0, kb, k0 + kb, n, NULL, NULL);
+    }
+    for (int k = 0; k < np - 1; k++)
+        LU_S(swap_rows)(A, lda, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv, 0);
+    return info;
+}
+
+/* Blocked right-looking LU with look-ahead, scheduled as a data flow in one
+ * parallel region without a barrier between steps (docs/kernels.md, "The
+ * schedule").  The work is one fixed sequence of tasks (lu_task):
+ *   LU_FIRST       factor panel 0;
+ *   LU_LOOK k      update the next panel's columns by panel k, factor that
+ *                  panel (the critical path, first in its step);
+ *   LU_TRAIL k     the update of one column task [c0, c1) of the rest of the
+ *                  trailing matrix by panel k (column_tasks);
+ *   LU_SWAPS k     the later panels' interchanges on panel k's L columns.
+ * Threads claim tasks in sequence order from an atomic counter and wait,
+ * spinning briefly and then asleep (lu_wait), for what a task reads: the
+ * progress of its 32-column chunks (how many steps have been applied to
+ * them; panel j's columns reach j + 1 when factored).  Dependencies point only
+ * to earlier tasks, all of them claimed by running threads, so the earliest
+ * unfinished task can always run.  No thread spins for long, so a core that
+ * another job shares is handed over instead of burnt (the OpenMP barriers of
+ * the former schedule spun up to GOMP_SPINCOUNT, ~3 ms, at every step).
+ * Each task is the same sequence of single-threaded OpenBLAS calls on the same
+ * data whatever thread runs it and whenever, so the factors do not depend on
+ * the thread count. */
+static void LU_S(run_task)(const lu_task *t, int n, LU_T *A, int lda, int *piv, int nb,
+                           int *info, LU_T *W, const LU_T **Linv, LU_T *T, lu_sched *s)
+{
+    int k = t->k, k0 = k * nb, kb = n - k0 < nb ? n - k0 : nb, r1 = k0 + kb;
+    switch (t->kind) {
+    case LU_FIRST:
+        Linv[0] = LU_S(factor_panel)(n, A, lda, piv, 0, kb, info, W);
+        lu_set(s, 0, kb, 1);
+        break;
+    case LU_LOOK: {
+        int nxt = n - r1 < nb ? n - r1 : nb;
+        lu_wait(s, k0, k0 + 1, k + 1);  /* panel k factored */
+        lu_wait(s, r1, r1 + nxt, k);    /* the next panel's columns at step k */
+        LU_S(update)(n, A, lda, piv, k0, kb, r1, r1 + nxt, Linv[k], T);
+        Linv[k + 1] = LU_S(factor_panel)(n, A, lda, piv, r1, nxt, info,
+                                         W ? W + (size_t)(k + 1) * nb * nb : NULL);
+        lu_set(s, r1, r1 + nxt, k + 2);
+        break;
+    }
+    case LU_TRAIL:
+        lu_wait(s, k0, k0 + 1, k + 1);
+        lu_wait(s, t->c0, t->c1, k);
+        LU_S(update)(n, A, lda, piv, k0, kb, t->c0, t->c1, Linv[k], T);
+        lu_set(s, t->c0, t->c1, k + 1);
+        break;
+    case LU_SWAPS:
+        lu_wait_all(s);
+        LU_S(swap_rows)(A, lda, k0, r1, r1, n, piv, 0);
+        return;
+    }
+    lu_done(s);
+}
+
 static int LU_S(getrf)(int n, LU_T *A, int lda, int *piv)
 {
     const int nb = LU_S(panel_width)(n), cw = LU_COLS;
     int np = (n + nb - 1) / nb;
     int info = 0;
-    /* L11^-1 of the current and of the next panel (double buffer) */
-    LU_T *W = malloc(sizeof(LU_T) * 2 * (size_t)nb * nb);
-    const LU_T *Linv[2] = {NULL, NULL};
-#pragma omp parallel num_threads(omp_get_max_threads()) default(none) \
-    shared(n, A, lda, piv, info, np, nb, cw, W, Linv)
-    {
-        int tid = omp_get_thread_num();
-        int bound[2 * LU_TASKS + 1];
-        LU_T *T = W ? malloc(sizeof(LU_T) * (size_t)nb * (size_t)(cw + nb)) : NULL;
-        if (tid == 0)
-            Linv[0] = LU_S(factor_panel)(n, A, lda, piv, 0, n < nb ? n : nb, &info, W);
-#pragma omp barrier
-        for (int k = 0; k < np; k++) {
-            int k0 = k * nb, kb = n - k0 < nb ? n - k0 : nb, r1 = k0 + kb;
-            int nxt = n - r1 < nb ? n - r1 : nb;
-            const LU_T *Li = Linv[k & 1];
-            if (tid == 0 && nxt > 0) {
-                int b = (k + 1) & 1;
-                LU_S(update)(n, A, lda, piv, k0, kb, r1, r1 + nxt, Li, T);
-                Linv[b] = LU_S(factor_panel)(n, A, lda, piv, r1, nxt, &info,
-                                             W ? W + (size_t)b * nb * nb : NULL);
-            }
-            int ntask = LU_S(column_tasks)(r1 + nxt, n, nb, bound);
-#pragma omp for schedule(dynamic, 1)
-            for (int c = 0; c < ntask; c++)
-                LU_S(update)(n, A, lda, piv, k0, kb, bound[c], bound[c + 1], Li, T);
-        }
-        /* the interchanges of later panels, applied to the finished L columns */
-#pragma omp for schedule(dynamic, 1)
-        for (int k = 0; k < np - 1; k++)
-            LU_S(swap_rows)(A, lda, k * nb, (k + 1) * nb, (k + 1) * nb, n, piv, 0);
-        free(T);
+    /* the task sequence */
+    int bound[2 * LU_TASKS + 1], ntask = 1;
+    for (int k = 0; k < np; k++) {
+        int r1 = (k + 1) * nb, nxt = n - r1 < nb ? n - r1 : nb;
+        if (nxt > 0)
+            ntask += 1 + LU_S(column_tasks)(r1 + nxt, n, nb, bound);
     }
+    int nupdate = ntask;
+    ntask += np - 1;
+    lu_task *task = malloc(sizeof(lu_task) * (size_t)ntask);
+    /* L11^-1 of every panel (a task of step k may still read panel k's while
+     * the look-ahead factors panel k + 2) */
+    LU_T *W = malloc(sizeof(LU_T) * (size_t)np * nb * nb);
+    const LU_T **Linv = calloc((size_t)np, sizeof *Linv);
+    lu_sched s;
+    if (!task || !Linv || lu_sched_init(&s, n, nupdate)) {
+        free(task);
+        free(W);
+        free(Linv);
+        return LU_S(getrf_plain)(n, A, lda, piv);
+    }
+    int q = 0;
+    task[q++] = (lu_task){LU_FIRST, 0, 0, 0};
+    for (int k = 0; k < np; k++) {
+        int r1 = (k + 1) * nb, nxt = n - r1 < nb ? n - r1 : nb;
+        if (nxt <= 0)
+            continue;
+        task[q++] = (lu_task){LU_LOOK, k, 0, 0};
+        int nt = LU_S(column_tasks)(r1 + nxt, n, nb, bound);
+        for (int c = 0; c < nt; c++)
+            task[q++] = (lu_task){LU_TRAIL, k, bound[c], bound[c + 1]};
+    }
+    for (int k = 0; k < np - 1; k++)
+        task[q++] = (lu_task){LU_SWAPS, k, 0, 0};
+    int nthr = lu_threads(n, np);
+    if (nthr <= 1) {
+        LU_T *T = W ? malloc(sizeof(LU_T) * (size_t)nb * (size_t)(cw + nb)) : NULL;
+        for (int t = 0; t < ntask; t++)
+            LU_S(run_task)(&task[t], n, A, lda, piv, nb, &info, W, Linv, T, &s);
+        free(T);
+    } else {
+#pragma omp parallel num_threads(nthr) default(none) \
+    shared(n, A, lda, piv, nb, cw, info, W, Linv, task, ntask, s)
+        {
+            LU_T *T = W ? malloc(sizeof(LU_T) * (size_t)nb * (size_t)(cw + nb)) : NULL;
+            for (int t; (t = lu_claim(&s)) < ntask;)
+                LU_S(run_task)(&task[t], n, A, lda, piv, nb, &info, W, Linv, T, &s);
+            free(T);
+            lu_leave(&s, omp_get_thread_num(), omp_get_num_threads());
+        }
+    }
+    lu_sched_free(&s);
+    free(task);
     free(W);
+    free(Linv);
     return info;
 }
 
