@@ -2,7 +2,12 @@
 # Dense LU benchmark (kernels/dense_lu.c, docs/kernels.md) -> results/bench/lu/,
 # results/bench/lu_summary.md, results/figures/lu_rates.png.
 # Usage: bench/run_bench_lu.sh [DROPSHEET]   (make bench runs it; ~3-5 min on 2 idle cores)
-# LU_REPS (default 3) repetitions per process, LU_SIZES the orders of the random matrices.
+# LU_REPS (default 3) repetitions per process, LU_SIZES the orders of the random matrices,
+# LU_CONDITIONS (default "default busy") the conditions of every point:
+#   default   the environment as it is (OMP_WAIT_POLICY as the user has it)
+#   passive   OMP_WAIT_POLICY=passive
+#   busy      a busy loop pinned on the last processor beside the benchmark
+#             (another job on the second core), killed after the point
 #
 # Every point is one `dropsheet bench-lu` process: the tuned LU, the mixed-precision
 # solve and LAPACKE dgetrf on copies of one matrix, best of REPS interleaved repetitions
@@ -27,25 +32,38 @@ command -v hyperfine >/dev/null 2>&1 || {
 }
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 
-point() { # matrix n threads [extra options]
+conditions=${LU_CONDITIONS:-default busy}
+last_cpu=$(( $(nproc) - 1 ))
+point() { # matrix n threads [extra options]; $cond: the condition
   m=$1 n=$2 t=$3
   shift 3
-  tag="${m}_n${n}_${t}t"
+  tag="${m}_n${n}_${t}t_${cond}"
+  busy=
+  case $cond in
+    passive) export OMP_WAIT_POLICY=passive ;;
+    busy) taskset -c "$last_cpu" sh -c 'while :; do :; done' & busy=$! ;;
+  esac
   hyperfine --runs 1 --output "$out/lu_$tag.json.tmp" --export-json "$out/hyperfine_lu_$tag.json.tmp" \
     "$ds bench-lu --n $n --threads $t --matrix $m --reps $reps $*" > /dev/null
+  [ -n "$busy" ] && kill "$busy"
+  [ "$cond" = passive ] && unset OMP_WAIT_POLICY
   mv "$out/lu_$tag.json.tmp" "$out/lu_$tag.json"
   mv "$out/hyperfine_lu_$tag.json.tmp" "$out/hyperfine_lu_$tag.json"
   f="$out/lu_$tag.json"
   echo "lu $tag: own/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_s "$f")" 'BEGIN{printf "%.2f", a/b}')," \
-       "mixed/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_mixed_s "$f")" 'BEGIN{printf "%.2f", a/b}')"
+       "mixed/dgetrf $(awk -v a="$(num dgetrf_s "$f")" -v b="$(num lu_mixed_s "$f")" 'BEGIN{printf "%.2f", a/b}')," \
+       "bound fractions own $(num lu_bound_fraction "$f") mixed $(num mixed_bound_fraction "$f")"
 }
 
 if [ -z "${LU_PLOT_ONLY:-}" ]; then # LU_PLOT_ONLY=1: table and figure from the existing JSON
+for cond in $conditions; do
 for n in $sizes; do
   for t in 1 2; do
     point random "$n" "$t"
   done
 done
+done
+cond=default
 for n in $sizes; do
   [ -n "${LU_PLOT_ONLY:-}" ] && break
   "$build/bench/bench_lu_model" "$n" "$reps" 2 > "$out/model_n$n.json.tmp"
@@ -57,17 +75,19 @@ for t in 1 2; do
   point enhanced 4092 "$t" --mesh fine
 done
 fi
+strv() { sed -n "s/.*\"$1\": *\"\([^\"]*\)\".*/\1/p" "$2" | head -1; }
 
 # ---- table and figure ----
 csv="$out/lu_rates.csv"
-echo "matrix,n,threads,dgetrf_s,lu_s,lu_mixed_s,dgemm_gflops,dgetrf_gflops,lu_gflops,lu_mixed_gflops,own_over_dgetrf,mixed_over_dgetrf,corrections,be_dgetrf,be_lu,be_mixed" > "$csv"
-for f in "$out"/lu_random_n*_*t.json "$out"/lu_enhanced_n*_*t.json; do
+echo "matrix,n,threads,dgetrf_s,lu_s,lu_mixed_s,dgemm_gflops,dgetrf_gflops,lu_gflops,lu_mixed_gflops,own_over_dgetrf,mixed_over_dgetrf,corrections,be_dgetrf,be_lu,be_mixed,condition,sgemm_gflops,lu_bound_fraction,mixed_bound_fraction,dgetrf_bound_fraction,wait_policy,fastest" > "$csv"
+for f in "$out"/lu_random_n*_*t_*.json "$out"/lu_enhanced_n*_*t_*.json; do
   [ -f "$f" ] || continue
-  m=$(sed -n 's/.*"matrix": *"\([^"]*\)".*/\1/p' "$f")
+  m=$(strv matrix "$f")
+  c=$(basename "$f" .json); c=${c##*t_}
   d=$(num dgetrf_s "$f"); l=$(num lu_s "$f"); x=$(num lu_mixed_s "$f")
-  echo "$m,$(num n "$f"),$(num threads "$f"),$d,$l,$x,$(num dgemm_gflops "$f"),$(num dgetrf_gflops "$f"),$(num lu_gflops "$f"),$(num lu_mixed_gflops "$f"),$(awk -v a="$d" -v b="$l" 'BEGIN{print a/b}'),$(awk -v a="$d" -v b="$x" 'BEGIN{print a/b}'),$(num mixed_corrections "$f"),$(num backward_error_dgetrf "$f"),$(num backward_error_lu "$f"),$(num backward_error_mixed "$f")"
+  echo "$m,$(num n "$f"),$(num threads "$f"),$d,$l,$x,$(num dgemm_gflops "$f"),$(num dgetrf_gflops "$f"),$(num lu_gflops "$f"),$(num lu_mixed_gflops "$f"),$(awk -v a="$d" -v b="$l" 'BEGIN{print a/b}'),$(awk -v a="$d" -v b="$x" 'BEGIN{print a/b}'),$(num mixed_corrections "$f"),$(num backward_error_dgetrf "$f"),$(num backward_error_lu "$f"),$(num backward_error_mixed "$f"),$c,$(num sgemm_gflops "$f"),$(num lu_bound_fraction "$f"),$(num mixed_bound_fraction "$f"),$(num dgetrf_bound_fraction "$f"),$(strv wait_policy "$f"),$(strv fastest "$f")"
 done > "$csv.body"
-sort -t, -k1,1 -k3,3n -k2,2n "$csv.body" >> "$csv"
+sort -t, -k17,17 -k1,1 -k3,3n -k2,2n "$csv.body" >> "$csv"
 rm -f "$csv.body"
 
 {
@@ -78,10 +98,27 @@ rm -f "$csv.body"
   echo "dgemm = OpenBLAS DGEMM (n x 512)(512 x n) on all threads, the update's shape at full width."
   echo "Backward errors |b - Ax|/(|A||x| n eps); the mixed solve refines to 1e-12 normwise."
   echo
-  echo "| matrix | n | threads | dgetrf s | own s | mixed s | own/dgetrf | mixed/dgetrf | dgetrf GF/s | own GF/s | mixed GF/s | dgemm GF/s | corrections | be dgetrf | be own | be mixed |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  tail -n +2 "$csv" | awk -F, '{printf "| %s | %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.1f | %.1f | %.1f | %.1f | %d | %.2g | %.2g | %.2g |\n",
-    $1, $2, $3, $4, $5, $6, $11, $12, $8, $9, $10, $7, $13, $14, $15, $16}'
+  f1=$(ls "$out"/lu_random_n*_1t_default.json 2>/dev/null | head -1)
+  echo "CPU: $([ -n "$f1" ] && strv cpu "$f1"), $(nproc) processors; OpenBLAS core $([ -n "$f1" ] && strv blas_core "$f1")$([ -n "${OPENBLAS_CORETYPE:-}" ] && echo " (OPENBLAS_CORETYPE=$OPENBLAS_CORETYPE)");"
+  echo "wait policy of the default condition: $([ -n "$f1" ] && strv wait_policy "$f1"); conditions: $conditions"
+  echo "(busy = a busy loop pinned on processor $last_cpu beside the benchmark; passive = OMP_WAIT_POLICY=passive)."
+  echo "Bound fractions: (2n^3/3 / GEMM rate of the precision, measured in the same process) / time."
+  echo
+  echo "### 1 and 2 threads side by side (seconds, best of $reps; speed-up = 1-thread / 2-thread time)"
+  echo
+  echo "| condition | matrix | n | own 1t | own 2t | own speed-up | mixed 1t | mixed 2t | mixed speed-up | dgetrf 1t | dgetrf 2t | dgetrf speed-up | own/dgetrf 2t | fastest 2t |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  tail -n +2 "$csv" | awk -F, '{k=$17 "|" $1 "|" $2; if ($3 == 1) { o1[k]=$5; m1[k]=$6; d1[k]=$4 } else { o2[k]=$5; m2[k]=$6; d2[k]=$4; fa[k]=$23 } ks[k]=1 }
+    END { for (k in ks) if ((k in o1) && (k in o2)) { split(k, a, "|");
+      printf "| %s | %s | %d | %.4f | %.4f | %.2f | %.4f | %.4f | %.2f | %.4f | %.4f | %.2f | %.2f | %s |\n", a[1], a[2], a[3],
+        o1[k], o2[k], o1[k]/o2[k], m1[k], m2[k], m1[k]/m2[k], d1[k], d2[k], d1[k]/d2[k], d2[k]/o2[k], fa[k] } }' | sort -t'|' -k2,2 -k3,3 -k4,4n
+  echo
+  echo "### Every point"
+  echo
+  echo "| condition | matrix | n | threads | dgetrf s | own s | mixed s | own/dgetrf | mixed/dgetrf | dgemm GF/s | sgemm GF/s | own bound fraction | mixed bound fraction | dgetrf bound fraction | corrections | be dgetrf | be own | be mixed |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  tail -n +2 "$csv" | awk -F, '{printf "| %s | %s | %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.1f | %.1f | %.2f | %.2f | %.2f | %d | %.2g | %.2g | %.2g |\n",
+    $17, $1, $2, $3, $4, $5, $6, $11, $12, $7, $18, $19, $20, $21, $13, $14, $15, $16}'
   echo
   echo "Schedule model (bench/bench_lu_model.c): the tuned LU's pieces timed in CPU time on one"
   echo "thread, replayed on 2 free cores -- what the 2-thread run takes when no other job runs."
@@ -115,7 +152,7 @@ set xlabel "n"; set ylabel "GFLOP/s"; set grid; set key top left; set logscale x
 set xrange [400:7000]
 do for [t=1:2] {
   set title sprintf("%d thread%s (wall time; the other jobs' load is in it)", t, t > 1 ? "s" : "")
-  plot "< awk -F, -v t=".t." 'NR>1 && \$1==\"random\" && \$3==t' $csv" u 2:9 w lp pt 7 lw 2 t "own LU", \
+  plot "< awk -F, -v t=".t." 'NR>1 && \$1==\"random\" && \$3==t && \$17==\"default\"' $csv" u 2:9 w lp pt 7 lw 2 t "own LU", \
        "" u 2:10 w lp pt 5 t "mixed (single LU + refinement)", \
        "" u 2:8 w lp pt 9 t "OpenBLAS dgetrf", \
        "" u 2:7 w l dt 2 lw 2 t "OpenBLAS dgemm (n x 512 x n)", \

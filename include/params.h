@@ -5,6 +5,7 @@
 #define DS_PARAMS_H
 
 #include "common.h"
+#include "lu_plan.h"
 
 enum protocol_id {
     PROTO_CLAMPED = 1, PROTO_ISOTROPIC, PROTO_UNIAXIAL, PROTO_RIGID, PROTO_TENSION, PROTO_FREE_DROP
@@ -35,8 +36,10 @@ typedef struct ds_params {
     int explicit_step;      /* 1: explicit Euler (--scheme explicit), 0: semi-implicit */
     int factor_fresh;       /* 1: factor the enhanced system every solve (--factor fresh);
                                0: reuse an earlier factorisation as GMRES preconditioner */
-    int lu_mixed;           /* 1: single-precision LU refined in double (--lu mixed), falling
-                               back to the double LU; 0: double LU (--lu double) */
+    int lu_mode;            /* --lu (LU_MODE_*, include/lu_plan.h): auto (the planner's
+                               fastest of own LU, mixed, LAPACKE dgetrf, default); mixed
+                               (single-precision LU refined in double, falling back to the
+                               double LU); double (own LU); dgetrf (LAPACKE) */
     int sheet_static;       /* 1: sheet relaxed to equilibrium every step
                                (--sheet static); 0: implicit Euler of its friction */
     double coupling_radius; /* droplet-sheet transfer radius in sheet edge lengths

@@ -21,6 +21,10 @@
 #define DS_SYSTEM_H
 
 #include "common.h"
+#include "lu_plan.h"
+
+/* plans (one per order bucket) a run can hold */
+#define ES_PLANS 8
 
 /* Sparse constraint gradients c_k (rows of G_cons^T), CSR. */
 typedef struct constraints {
@@ -69,6 +73,15 @@ typedef struct enhanced_system {
      * solve since the factorisation) or GMRES passes the break-even (its
      * time exceeds that of a fresh factorisation). */
     int reuse, lu_mixed;
+    /* lu_mode (LU_MODE_*, include/lu_plan.h; enhanced_system_init: double):
+     * auto -- lu_mixed and lu_dgetrf from the planner's plan for the order's
+     * bucket (measured once per machine, kept in plans[] and so in the
+     * checkpoint); mixed, double (own LU), dgetrf (LAPACKE) -- forced.
+     * lu_dgetrf: the double factorisation (and the mixed path's fallback) is
+     * LAPACKE dgetrf instead of the own LU. */
+    int lu_mode, lu_dgetrf;
+    lu_plan plans[ES_PLANS];
+    int n_plans, plan_last; /* plans used by this run; index of the last one used */
     int mixed_maxit;  /* corrections allowed to the mixed refinement (default 10;
                        * environment DROPSHEET_MIXED_MAXIT overrides, 0 forces
                        * the fallback: a test hook) */
@@ -137,6 +150,12 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
  * the last factored K (dgecon, or sgecon of single factors); factors the
  * current K when none are kept.  Also stored in s->rcond.  NaN: no matrix. */
 double enhanced_system_rcond(enhanced_system *s);
+
+/* "lu_plan": {mode, path, double_path, n, n_bucket, threads, own_s, mixed_s,
+ * dgetrf_s, plans, cpu, build, cache} of the last fresh solve's plan (mode
+ * and path only when --lu forces one), into j. */
+struct out_json;
+void lu_plan_json(struct out_json *j, const enhanced_system *s);
 
 /* Jump coefficients from the rigid-mode identity: c_i = -sum_j Y_ij (3x3),
  * so that (C_d + Y) annihilates translations exactly (SPEC section 4). */

@@ -5,6 +5,7 @@
 #include <cblas.h>
 #include <float.h>
 #include <math.h>
+#include <omp.h>
 #include <stddef.h>
 
 #include "dense_lu.h"
@@ -16,6 +17,9 @@
  * the preconditioned residual has fallen by DENSE_LU_GMRES_TOL. */
 #define DENSE_LU_GMRES_M 30
 #define DENSE_LU_GMRES_TOL 1e-10
+/* Below this order the rounding to float runs on the calling thread: the
+ * region's barrier costs more than the pass (n = 1037: 13 MB, ~1-2 ms). */
+#define DENSE_LU_CONVERT_PAR 2048
 
 size_t dense_lu_mixed_work(int n)
 {
@@ -39,7 +43,7 @@ static double convert_and_norm(int trans, int n, const double *A, int lda, float
 {
     double anorm = 0;
     if (trans) { /* |A^T|_inf: largest column sum */
-#pragma omp parallel for schedule(static) reduction(max : anorm)
+#pragma omp parallel for schedule(static) reduction(max : anorm) if (n >= DENSE_LU_CONVERT_PAR)
         for (int j = 0; j < n; j++) {
             const double *a = A + (size_t)j * lda;
             float *s = LUs + (size_t)j * n;
@@ -52,7 +56,7 @@ static double convert_and_norm(int trans, int n, const double *A, int lda, float
         }
     } else { /* |A|_inf: largest row sum, by blocks of rows */
         enum { RB = 256 };
-#pragma omp parallel for schedule(static) reduction(max : anorm)
+#pragma omp parallel for schedule(static) reduction(max : anorm) if (n >= DENSE_LU_CONVERT_PAR)
         for (int i0 = 0; i0 < n; i0 += RB) {
             int i1 = i0 + RB < n ? i0 + RB : n;
             double sum[RB] = {0};
@@ -162,6 +166,10 @@ static void gmres_correction(char trans, int n, const double *A, int lda, const 
     cblas_dgemv(CblasColMajor, CblasNoTrans, n, k, 1, V, n, g, 1, 0, d, 1);
 }
 
+static int refine(char trans, int n, const double *A, int lda, const float *LUs,
+                  const int *ipiv, const double *b, double *x, double *work, double anorm,
+                  double tol, int maxit);
+
 int dense_lu_mixed_solve(char trans, int n, const double *A, int lda, float *LUs, int *ipiv,
                          const double *b, double *x, double *work, double anorm_inf,
                          double tol, int maxit)
@@ -180,6 +188,24 @@ int dense_lu_mixed_solve(char trans, int n, const double *A, int lda, float *LUs
         x[i] = 0;
     if (dense_lu_sgetrf(n, LUs, n, ipiv) != 0)
         return -2;
+    /* The refinement's BLAS-2 calls (DGEMV, STRSV: memory-bound, ~1 ms at
+     * n = 1037) on this thread only: an OpenBLAS call from serial code opens
+     * a parallel region of omp_get_max_threads() threads whose barrier spins,
+     * which costs more than the second core gives whenever that core is
+     * shared (docs/kernels.md, "The schedule"). */
+    int nthr = omp_get_max_threads();
+    omp_set_num_threads(1);
+    int rc = refine(trans, n, A, lda, LUs, ipiv, b, x, work, anorm, tol, maxit);
+    omp_set_num_threads(nthr);
+    return rc;
+}
+
+/* Refinement from the single factors (dense_lu_mixed_solve). */
+static int refine(char trans, int n, const double *A, int lda, const float *LUs,
+                  const int *ipiv, const double *b, double *x, double *work, double anorm,
+                  double tol, int maxit)
+{
+    int tr = trans == 'T' || trans == 't';
     double *r = work, *d = work + n, *gw = work + 2 * (size_t)n;
     float *vs = (float *)(work + 2 * (size_t)n);
     double bn = norm_inf(n, b);

@@ -14,6 +14,7 @@
 #include "bench_lu.h"
 #include "blocking.h"
 #include "dense_lu.h"
+#include "lu_plan.h"
 #include "output.h"
 #include "params.h"
 #include "step.h"
@@ -26,6 +27,7 @@
 #endif
 
 void openblas_set_num_threads(int);
+char *openblas_get_corename(void);
 
 /* The acceptance of the enhanced-system solve (REFINE_TOL, src/system.c). */
 #define BENCH_LU_TOL 1e-12
@@ -67,18 +69,6 @@ int bench_lu_enhanced(int fine, double **K, double **b, int *n, ds_err *err)
     }
     droplet_sim_free(&s);
     return rc;
-}
-
-/* Uniform entries in [-1/2, 1/2): pivoting is needed (no dominant diagonal). */
-static void random_matrix(int n, double *A, double *b)
-{
-    unsigned long long st = 0x2545F4914F6CDD1DULL;
-    for (size_t k = 0; k < (size_t)n * (size_t)n; k++) {
-        st = st * 6364136223846793005ULL + 1442695040888963407ULL;
-        A[k] = (double)(st >> 11) / 9007199254740992.0 - 0.5;
-    }
-    for (int i = 0; i < n; i++)
-        b[i] = 1.0 + (i % 7) * 0.25;
 }
 
 /* |b - op(A) x|_inf / (|op(A)|_inf |x|_inf n eps) */
@@ -172,7 +162,7 @@ static int parse_opts(int argc, char **argv, bench_lu_opts *o)
 }
 
 typedef struct bench_lu_result {
-    double t_ref, t_lu, t_mixed, t_gemm, be_ref, be_lu, be_mixed;
+    double t_ref, t_lu, t_mixed, t_gemm, t_sgemm, be_ref, be_lu, be_mixed;
     double c_ref, c_lu, c_mixed; /* process CPU seconds of the best call */
     int info_ref, info_lu, corrections;
 } bench_lu_result;
@@ -230,6 +220,12 @@ static void time_all(int n, int tr, const double *A0, const double *b, double *A
     t0 = omp_get_wtime();
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, k, -1, A0, n, A0, n, 1, A, n);
     res->t_gemm = fmin(res->t_gemm, (omp_get_wtime() - t0) / (2.0 * n * (double)n * k));
+    /* and in single precision (the mixed path's bound): LUs holds A0 rounded,
+     * A's storage serves as the float C */
+    float *C = (float *)A;
+    t0 = omp_get_wtime();
+    cblas_sgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, k, -1, LUs, n, LUs, n, 1, C, n);
+    res->t_sgemm = fmin(res->t_sgemm, (omp_get_wtime() - t0) / (2.0 * n * (double)n * k));
 }
 
 static int print_result(const bench_lu_opts *o, int n, const bench_lu_result *res)
@@ -241,6 +237,17 @@ static int print_result(const bench_lu_opts *o, int n, const bench_lu_result *re
     out_json_begin(&j);
     out_json_int(&j, "n", n);
     out_json_int(&j, "threads", omp_get_max_threads());
+    out_json_int(&j, "lu_threads", lu_plan_threads());
+    out_json_str(&j, "cpu", lu_plan_cpu());
+    out_json_str(&j, "blas_core", openblas_get_corename());
+    const char *wp = getenv("OMP_WAIT_POLICY"), *sc = getenv("GOMP_SPINCOUNT");
+    out_json_str(&j, "wait_policy", wp && *wp ? wp : "default");
+    out_json_str(&j, "gomp_spincount", sc && *sc ? sc : "default");
+    /* what the planner (lu_plan.h) would choose from these times */
+    lu_plan pl = {0, n, lu_plan_threads(), 0, 0, {res->t_lu, res->t_mixed, res->t_ref}};
+    pl.dpath = pl.t[LU_PATH_DGETRF] < pl.t[LU_PATH_OWN] ? LU_PATH_DGETRF : LU_PATH_OWN;
+    pl.path = pl.t[LU_PATH_MIXED] < pl.t[pl.dpath] ? LU_PATH_MIXED : pl.dpath;
+    out_json_str(&j, "fastest", lu_path_name(pl.path));
     out_json_str(&j, "matrix", o->enhanced ? (o->fine ? "enhanced_fine" : "enhanced_coarse")
                                            : "random");
     out_json_int(&j, "reps", o->reps);
@@ -253,6 +260,12 @@ static int print_result(const bench_lu_opts *o, int n, const bench_lu_result *re
     out_json_num(&j, "lu_cpu_s", res->c_lu);
     out_json_num(&j, "lu_mixed_cpu_s", res->c_mixed);
     out_json_num(&j, "dgemm_gflops", 1e-9 / res->t_gemm);
+    out_json_num(&j, "sgemm_gflops", 1e-9 / res->t_sgemm);
+    /* each LU against its own bound: 2n^3/3 at the GEMM rate of its
+     * precision, measured in this process (docs/kernels.md) */
+    out_json_num(&j, "lu_bound_fraction", flops * res->t_gemm / res->t_lu);
+    out_json_num(&j, "dgetrf_bound_fraction", flops * res->t_gemm / res->t_ref);
+    out_json_num(&j, "mixed_bound_fraction", flops * res->t_sgemm / res->t_mixed);
     out_json_num(&j, "dgetrf_gflops", 1e-9 * flops / res->t_ref);
     out_json_num(&j, "lu_gflops", 1e-9 * flops / res->t_lu);
     out_json_num(&j, "lu_mixed_gflops", 1e-9 * flops / res->t_mixed);
@@ -296,7 +309,7 @@ int bench_lu_main(int argc, char **argv)
         A0 = malloc(sizeof(double) * (size_t)n * (size_t)n);
         b = malloc(sizeof(double) * (size_t)n);
         if (A0 && b)
-            random_matrix(n, A0, b);
+            lu_plan_random_matrix(n, A0, b);
     }
     size_t nn = (size_t)n * (size_t)n;
     double *A = malloc(sizeof(double) * nn), *x = malloc(sizeof(double) * (size_t)n);
@@ -311,7 +324,8 @@ int bench_lu_main(int argc, char **argv)
         LIKWID_MARKER_INIT;
         int tr = o.enhanced; /* K is row-major: the column-major K^T, solved with 'T' */
         double anorm = op_norm_inf(tr, n, A0);
-        bench_lu_result res = {INFINITY, INFINITY, INFINITY, INFINITY, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+        bench_lu_result res = {INFINITY, INFINITY, INFINITY, INFINITY, INFINITY, 0, 0, 0,
+                               0, 0, 0, 0, 0, 0};
         for (int rep = 0; rep < o.reps; rep++)
             time_all(n, tr, A0, b, A, x, LUs, ipiv, work, anorm, &res);
         LIKWID_MARKER_CLOSE;

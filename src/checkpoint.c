@@ -376,6 +376,13 @@ static int io_es(ckio *c, enhanced_system *es)
     IO(c, es->reuse_skip);
     IO(c, es->reuse_backoff);
     IO(c, es->lu_anorm);
+    /* the LU plans this run used (lu_plan.h): a resume repeats them */
+    IO(c, es->n_plans);
+    IO(c, es->plan_last);
+    if (c->bad || es->n_plans < 0 || es->n_plans > ES_PLANS || es->plan_last < -1 ||
+        es->plan_last >= ES_PLANS)
+        return -1;
+    io(c, es->plans, sizeof(lu_plan) * (size_t)es->n_plans);
     int lu_n = es->lu_n, lu_kind = es->lu_kind;
     IO(c, lu_n);
     IO(c, lu_kind);

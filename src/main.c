@@ -32,7 +32,7 @@ static void print_help(FILE *fp)
         "                [--scheme implicit|explicit] [--coupling-radius R] [--coupling-line L]\n"
         "                [--coupling-across A] [--coupling-basis quadratic|linear]\n"
         "                [--contact-transfer smooth|ring]\n"
-        "                [--sheet implicit|static] [--factor reuse|fresh] [--lu double|mixed]\n"
+        "                [--sheet implicit|static] [--factor reuse|fresh] [--lu auto|mixed|double|dgetrf]\n"
         "                [--grips clamped|sliding] [--out DIR] [--threads N] [--quiet]\n"
         "                [--checkpoint-every N]\n"
         "  dropsheet run --resume DIR [--threads N] [--quiet]\n"
@@ -69,9 +69,12 @@ static void print_help(FILE *fp)
         "  --factor F       reuse (an earlier LU preconditions GMRES to backward error\n"
         "                   1e-12 on the current matrix; refactored when that no longer\n"
         "                   pays, default) or fresh (a new LU every solve)\n"
-        "  --lu L           double (LU in double precision) or mixed (single-precision LU\n"
+        "  --lu L           auto (the fastest of the three below on this machine at the\n"
+        "                   system's order, measured once and kept in\n"
+        "                   ~/.cache/dropsheet/lu_plan.txt), mixed (single-precision LU\n"
         "                   refined in double to the same backward error, the double LU\n"
-        "                   where that fails) (default %s)\n"
+        "                   where that fails), double (the own LU in double precision)\n"
+        "                   or dgetrf (LAPACKE dgetrf) (default %s)\n"
         "  --sheet S        implicit (Euler step of the sheet friction, default) or\n"
         "                   static (relaxed to equilibrium every step)\n"
         "  --coupling-radius R  droplet-sheet transfer radius in local spacings\n"
@@ -112,7 +115,7 @@ static void print_help(FILE *fp)
         "exit status: 0 success, 2 invalid input, 3 numerical failure.\n",
         params_protocol_name(d.protocol), d.theta_eq_deg, d.thickness, d.strain,
         params_lateral_name(d.lateral), d.tension, d.mode_l, d.amplitude, d.dt, d.t_end,
-        d.lu_mixed ? "mixed" : "double", d.coupling_radius, d.coupling_line, d.t_relax,
+        lu_mode_name(d.lu_mode), d.coupling_radius, d.coupling_line, d.t_relax,
         d.strain_rate, d.out_dir, d.threads, d.steps);
 }
 

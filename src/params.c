@@ -39,7 +39,7 @@ void params_defaults(ds_params *p)
     p->t_end = T_END_CAP; /* until equilibrium, under this cap (SPEC section 7) */
     p->t_relax = 0.05;
     p->strain_rate = 1.0;
-    p->lu_mixed = 1; /* faster at the same backward error (docs/model.md section 5) */
+    p->lu_mode = LU_MODE_AUTO; /* the fastest here (docs/kernels.md, "The planner") */
     strcpy(p->out_dir, "results/run");
     p->threads = 0;
     p->quiet = 0;
@@ -286,11 +286,13 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
         return DS_FAIL(err, DS_EINPUT, "option --factor: unknown choice '%s' (reuse, fresh)", v);
     }
     if (strcmp(o, "--lu") == 0) {
-        if (strcmp(v, "double") == 0 || strcmp(v, "mixed") == 0) {
-            p->lu_mixed = strcmp(v, "mixed") == 0;
-            return DS_OK;
-        }
-        return DS_FAIL(err, DS_EINPUT, "option --lu: unknown choice '%s' (double, mixed)", v);
+        for (int m = LU_MODE_AUTO; m <= LU_MODE_DGETRF; m++)
+            if (strcmp(v, lu_mode_name(m)) == 0) {
+                p->lu_mode = m;
+                return DS_OK;
+            }
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --lu: unknown choice '%s' (auto, mixed, double, dgetrf)", v);
     }
     if (strcmp(o, "--sheet") == 0) {
         if (strcmp(v, "implicit") == 0 || strcmp(v, "static") == 0) {

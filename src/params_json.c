@@ -25,7 +25,7 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_str(j, "scheme", p->explicit_step ? "explicit" : "implicit");
     out_json_str(j, "sheet", p->sheet_static ? "static" : "implicit");
     out_json_str(j, "factor", p->factor_fresh ? "fresh" : "reuse");
-    out_json_str(j, "lu", p->lu_mixed ? "mixed" : "double");
+    out_json_str(j, "lu", lu_mode_name(p->lu_mode));
     out_json_num(j, "coupling_radius", p->coupling_radius);
     out_json_num(j, "coupling_line", p->coupling_line);
     out_json_num(j, "coupling_across",

@@ -90,7 +90,7 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
     out_json_str(&j, "mesh", p->fine ? "fine" : "coarse");
     out_json_str(&j, "protocol", params_protocol_name(p->protocol));
     out_json_str(&j, "factor", p->factor_fresh ? "fresh" : "reuse");
-    out_json_str(&j, "lu", p->lu_mixed ? "mixed" : "double");
+    out_json_str(&j, "lu", lu_mode_name(p->lu_mode));
     out_json_int(&j, "threads", omp_get_max_threads());
     out_json_int(&j, "steps", steps);
     out_json_int(&j, "dense_n", es->n);
@@ -102,6 +102,7 @@ int scene_print_bench(const ds_params *p, const droplet_sim *s, double wall, FIL
     out_json_int(&j, "gmres_abandoned", es->gmres_abandoned);
     out_json_int(&j, "mixed_corrections", es->mixed_corrections);
     out_json_int(&j, "mixed_fallbacks", es->mixed_fallbacks);
+    lu_plan_json(&j, es);
     out_json_num(&j, "time_per_step_s", wall / steps);
     out_json_num(&j, "assembly_s", s->t_assembly / steps);
     out_json_num(&j, "sheet_s", s->t_sheet / steps);

@@ -41,6 +41,7 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json_int(&j, "mixed_solves", s->es.mixed_solves);
     out_json_int(&j, "mixed_corrections", s->es.mixed_corrections);
     out_json_int(&j, "mixed_fallbacks", s->es.mixed_fallbacks);
+    lu_plan_json(&j, &s->es);
     out_json_num(&j, "rcond", sum->rcond);
     out_json_num(&j, "h_l", sum->h_l);
     out_json_num(&j, "h_u", sum->h_u);

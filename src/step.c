@@ -94,7 +94,7 @@ int droplet_sim_init(droplet_sim *s, const ds_params *p, mesh *m, int substrate,
     constraints_init(&s->cons);
     enhanced_system_init(&s->es);
     s->es.reuse = !p->factor_fresh;
-    s->es.lu_mixed = p->lu_mixed;
+    s->es.lu_mode = p->lu_mode;
     stokes_quad_defaults(&s->qo);
     return DS_OK;
 }

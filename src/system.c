@@ -78,6 +78,8 @@ void enhanced_system_init(enhanced_system *s)
 {
     memset(s, 0, sizeof *s);
     s->mixed_maxit = 10;
+    s->lu_mode = LU_MODE_DOUBLE;
+    s->plan_last = -1;
     const char *e = getenv("DROPSHEET_MIXED_MAXIT");
     if (e && *e)
         s->mixed_maxit = atoi(e);

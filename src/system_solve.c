@@ -6,6 +6,8 @@
 #include "system.h"
 
 #include "dense_lu.h"
+#include "lu_plan.h"
+#include "output.h"
 
 #include <cblas.h>
 #include <lapacke.h>
@@ -217,7 +219,8 @@ static int solve_fresh(enhanced_system *s, double anorm, ds_err *err)
         memcpy(s->LU, s->K, sizeof(double) * nn * nn);
         Fm = s->LU;
     }
-    int info = dense_lu_dgetrf(n, Fm, n, s->lu_ipiv);
+    int info = s->lu_dgetrf ? dense_lu_dgetrf_ref(n, Fm, n, s->lu_ipiv)
+                            : dense_lu_dgetrf(n, Fm, n, s->lu_ipiv);
     if (info > 0) {
         s->rcond = 0;
         return DS_FAIL(err, DS_ENUMERIC, "enhanced system is singular (LU pivot %d of %d)", info,
@@ -294,6 +297,41 @@ double enhanced_system_rcond(enhanced_system *s)
     return s->rcond = rc;
 }
 
+/* The path of a fresh solve at order n (lu_mode; include/system.h): with
+ * auto the plan of n's bucket this run used before (so also after a resume:
+ * plans[] is in the checkpoint), else the planner's (cache or measured). */
+static void apply_plan(enhanced_system *s, int n)
+{
+    s->plan_last = -1;
+    if (s->lu_mode != LU_MODE_AUTO) {
+        s->lu_mixed = s->lu_mode == LU_MODE_MIXED;
+        s->lu_dgetrf = s->lu_mode == LU_MODE_DGETRF;
+        return;
+    }
+    int bucket = lu_plan_bucket(n), k = 0;
+    while (k < s->n_plans && s->plans[k].bucket != bucket)
+        k++;
+    if (k == s->n_plans) {
+        int measured = 0;
+        if (k == ES_PLANS)
+            k = ES_PLANS - 1; /* full: the last slot is reused */
+        else
+            s->n_plans++;
+        lu_plan_get(n, &s->plans[k], &measured);
+        if (s->trace)
+            fprintf(stderr,
+                    "LU plan for n %d (bucket %d, %d threads): %s (double: %s), %s; own %.4f s, "
+                    "mixed %.4f s, dgetrf %.4f s at n %d\n",
+                    n, bucket, s->plans[k].threads, lu_path_name(s->plans[k].path),
+                    lu_path_name(s->plans[k].dpath), measured ? "measured" : "from the cache",
+                    s->plans[k].t[LU_PATH_OWN], s->plans[k].t[LU_PATH_MIXED],
+                    s->plans[k].t[LU_PATH_DGETRF], s->plans[k].n);
+    }
+    s->plan_last = k;
+    s->lu_mixed = s->plans[k].path == LU_PATH_MIXED;
+    s->lu_dgetrf = s->plans[k].dpath == LU_PATH_DGETRF;
+}
+
 int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err *err)
 {
     double t0 = omp_get_wtime();
@@ -315,6 +353,7 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
     }
     s->last_fresh = 0;
     s->last_iters = 0;
+    apply_plan(s, n);
     /* Costs are counted, not timed, so that the solver's choices (and with
      * them every digit of a run) do not depend on the machine's load: a
      * resumed run repeats an uninterrupted one bitwise (checkpoint.h).  Unit:
@@ -363,7 +402,13 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
         if (ensure_gmres(s))
             return DS_FAIL(err, DS_ENUMERIC, "out of memory for GMRES");
         int it = 0, maxit = (int)(s->t_fresh / s->t_iter) - 1;
+        /* GMRES's BLAS-2 calls (memory-bound, ~1 ms each at n = 1037) on this
+         * thread only: from serial code each would open an OpenBLAS region
+         * whose barrier spins (docs/kernels.md, "The schedule") */
+        int nthr = omp_get_max_threads();
+        omp_set_num_threads(1);
         reused = gmres_solve(s, anorm, bn, maxit, &it);
+        omp_set_num_threads(nthr);
         s->last_iters = it;
         s->gmres_iters += it;
         double c = (it + 1) * s->t_iter;
@@ -415,4 +460,30 @@ int enhanced_system_solve(enhanced_system *s, double *u, double *lambda, ds_err 
                 reused ? 0 : s->last_corrections, s->t_factor, s->t_fresh, s->t_iter,
                 s->t_assemble);
     return DS_OK;
+}
+
+void lu_plan_json(struct out_json *j, const enhanced_system *s)
+{
+    out_json_object_begin(j, "lu_plan");
+    out_json_str(j, "mode", lu_mode_name(s->lu_mode));
+    if (s->lu_mode != LU_MODE_AUTO) {
+        out_json_str(j, "path", s->lu_mode == LU_MODE_MIXED    ? "mixed"
+                                : s->lu_mode == LU_MODE_DGETRF ? "dgetrf"
+                                                               : "own");
+    } else if (s->plan_last >= 0 && s->plan_last < s->n_plans) {
+        const lu_plan *pl = &s->plans[s->plan_last];
+        out_json_str(j, "path", lu_path_name(pl->path));
+        out_json_str(j, "double_path", lu_path_name(pl->dpath));
+        out_json_int(j, "n", pl->n);
+        out_json_int(j, "n_bucket", pl->bucket);
+        out_json_int(j, "threads", pl->threads);
+        out_json_num(j, "own_s", pl->t[LU_PATH_OWN]);
+        out_json_num(j, "mixed_s", pl->t[LU_PATH_MIXED]);
+        out_json_num(j, "dgetrf_s", pl->t[LU_PATH_DGETRF]);
+        out_json_int(j, "plans", s->n_plans);
+        out_json_str(j, "cpu", lu_plan_cpu());
+        out_json_str(j, "build", lu_plan_build());
+        out_json_str(j, "cache", lu_plan_cache());
+    }
+    out_json_object_end(j);
 }
