@@ -14,9 +14,12 @@
  *            B column-major n x nrhs, ldb >= max(1,n); 0 or < 0 (bad argument).
  *   any n    n = 0 (no-op), 1, below or not a multiple of the block size.
  *   threads  the tuned getrf opens one OpenMP region of omp_get_max_threads()
- *            threads, so call it from serial code; inside it OpenBLAS runs one
- *            thread per call.  Its factors are bitwise the same for any thread
- *            count (fixed column blocks; see docs/kernels.md).
+ *            threads, at most omp_get_num_procs(), one below n = 256, with
+ *            fewer than 3 panels or inside an active region; inside it
+ *            OpenBLAS runs one thread per call and threads wait by spinning
+ *            briefly, then asleep (a futex), never at an OpenMP barrier.  Its
+ *            factors are bitwise the same for any thread count (a fixed task
+ *            sequence; see docs/kernels.md, "The schedule").
  *   accuracy backward stable as LAPACK's dgetrf: same pivot rule (first
  *            largest |a| of the column), so the factors agree with the twin's
  *            to rounding unless two pivot candidates tie to rounding.
@@ -61,7 +64,9 @@ int dense_lu_sgetrs_ref(char trans, int n, int nrhs, const float *LU, int lda, c
  *              caller then factors in double); -2 if the single factors are
  *              singular; -3 on a bad argument.  x holds the last iterate
  *              (zero if the factors are singular).
- *   threads    sgetrf as above; the residuals and solves use OpenBLAS threads. */
+ *   threads    sgetrf as above; the rounding to float uses the OpenMP threads
+ *              from n = 2048; the refinement (DGEMV, STRSV) runs on the calling
+ *              thread (omp_set_num_threads(1) around it, restored after). */
 size_t dense_lu_mixed_work(int n);
 int dense_lu_mixed_solve(char trans, int n, const double *A, int lda, float *LUs, int *ipiv,
                          const double *b, double *x, double *work, double anorm_inf,
