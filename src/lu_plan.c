@@ -87,11 +87,8 @@ const char *lu_plan_build(void)
 
 const char *lu_plan_cache(void)
 {
-    static char path[1024];
-    static int done;
-    if (done)
-        return path;
-    done = 1;
+    static char path[1024]; /* read anew each call: the environment may change */
+    path[0] = 0;
     const char *e = getenv("DROPSHEET_LU_PLAN"), *x = getenv("XDG_CACHE_HOME"),
                *h = getenv("HOME");
     if (e)

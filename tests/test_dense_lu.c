@@ -14,14 +14,17 @@
  * bound used is 3 kappa_est (eta_1 + n eps) |x_1| + (eta_2 + n eps) |x_2|) / |x_2|. */
 #include "bench_lu.h"
 #include "dense_lu.h"
+#include "lu_plan.h"
 #include "testutil.h"
 
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define EPS 2.220446049250313e-16
 
@@ -214,6 +217,41 @@ static void bad_arguments(void)
           "n=-1 -> %d, lda<n -> %d, trans 'X' -> %d, n=0 -> %d", r1, r2, r3, r4);
 }
 
+/* The planner (lu_plan.h): a plan is measured once, appended to the cache
+ * file as one line, and read back (same path, same times) by the next call;
+ * another bucket is measured anew. */
+static void plan_is_remembered(void)
+{
+    char file[] = "/tmp/ds_lu_plan_XXXXXX";
+    int fd = mkstemp(file);
+    if (fd >= 0)
+        close(fd);
+    setenv("DROPSHEET_LU_PLAN", file, 1);
+    lu_plan a, b, c;
+    int m1 = 0, m2 = 1, m3 = 0;
+    int ok_path = !strcmp(lu_plan_cache(), file);
+    lu_plan_get(300, &a, &m1);
+    lu_plan_get(290, &b, &m2); /* same bucket (16) */
+    lu_plan_get(700, &c, &m3);
+    int lines = 0, ch;
+    FILE *f = fopen(file, "r");
+    while (f && (ch = fgetc(f)) != EOF)
+        lines += ch == '\n';
+    if (f)
+        fclose(f);
+    int same = a.path == b.path && a.dpath == b.dpath && a.n == b.n &&
+               !memcmp(a.t, b.t, sizeof a.t);
+    check(ok_path && m1 == 1 && m2 == 0 && same && m3 == 1 && lines == 2 &&
+              a.bucket == lu_plan_bucket(290) && c.bucket != a.bucket,
+          "plan_is_remembered",
+          "cache %s: n 300 measured %d (%s; own %.2g s, mixed %.2g s, dgetrf %.2g s), n 290 "
+          "from the cache %d, same plan %d, n 700 (bucket %d) measured %d, %d lines",
+          ok_path ? "used" : "NOT used", m1, lu_path_name(a.path), a.t[0], a.t[1], a.t[2],
+          !m2, same, c.bucket, m3, lines);
+    unlink(file);
+    unsetenv("DROPSHEET_LU_PLAN");
+}
+
 /* Factors bitwise the same on 1 and 2 threads (fixed column blocks). */
 static void threads_give_same_factors(unsigned long long *st)
 {
@@ -333,6 +371,7 @@ int main(void)
     }
     singular_matrices(&st);
     bad_arguments();
+    plan_is_remembered();
     threads_give_same_factors(&st);
     mixed_precision(&st, K, bK, nK);
     free(K);
