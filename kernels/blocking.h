@@ -30,6 +30,15 @@
 /* Below this order the tuned LU runs on the calling thread only: waking a
  * second thread for a few short tasks does not pay (docs/kernels.md). */
 #define DENSE_LU_MIN_PAR 256
+
+/* Sheet kernels (kernels/sheet_elastic.c): a triangle loop opens a parallel
+ * region only from this many triangles.  Below it a pass is ~0.1 ms (coarse
+ * sheets: 4-6 k triangles) and a Newton iteration calls several: their
+ * barriers and libgomp's ~3 ms of spinning after each region cost more than
+ * the second core gives wherever it is shared (coarse clamped step at 2
+ * threads on the loaded 2-vCPU host: sheet 0.59-0.79 s -> 0.20-0.22 s per
+ * step, docs/kernels.md "The schedule").  The fine sheet (~45 k) stays parallel. */
+#define SHEET_PAR_MIN_TRIS 20000
 /* The update multiplies by L11^-1 (a GEMM) instead of solving with L11 (a
  * TRSM) while max |L11^-1| stays below this; the residual of U12 then grows
  * at most by |L11^-1||L11| <= NB * DENSE_LU_INV_GROWTH over the TRSM's. */

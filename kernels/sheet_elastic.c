@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "blocking.h"
 #include "vec3.h"
 
 /* ---- shared helpers ---------------------------------------------------- */
@@ -189,7 +190,7 @@ void skalak_energy_forces(skalak_tris *s, const double *x, double kS, double kA,
     double *restrict work = s->work;
     const double ks6 = kS / 6.0, ka6 = kA / 6.0, ks12 = kS / 12.0, ka12 = kA / 12.0;
     double e_sum = 0.0;
-#pragma omp parallel
+#pragma omp parallel if (nt >= SHEET_PAR_MIN_TRIS)
     {
 #pragma omp for simd schedule(simd : static) reduction(+ : e_sum)
         for (int t = 0; t < nt; t++) {
@@ -239,7 +240,7 @@ void skalak_stress(const skalak_tris *s, const double *x, double kS, double kA, 
     const int *restrict c0 = s->cn.corner, *restrict c1 = c0 + nt, *restrict c2 = c0 + 2 * nt;
     const double *restrict B11 = s->shape, *restrict B12 = s->shape + nt,
                            *restrict B22 = s->shape + 2 * nt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nt >= SHEET_PAR_MIN_TRIS)
     for (int t = 0; t < nt; t++) {
         const double *x0 = x + 3 * c0[t], *x1 = x + 3 * c1[t], *x2 = x + 3 * c2[t];
         double d1[3], d2[3], F1[3], F2[3];
@@ -375,7 +376,7 @@ void bending_energy_forces(bending_hinges *b, const double *x, double kb, double
                      *restrict ninv = nx + 3 * nt;
     double *restrict work = b->work;
     double e_sum = 0.0;
-#pragma omp parallel
+#pragma omp parallel if (nt >= SHEET_PAR_MIN_TRIS)
     {
 #pragma omp for simd schedule(simd : static)
         for (int t = 0; t < nt; t++) {
