@@ -35,10 +35,11 @@
 
 /* ---- the task schedule's synchronisation (both precisions) ----
  * Progress counters per 32-column chunk, waits that spin for at most
- * LU_SPIN pauses (~50-100 us) and then sleep on a futex until the next task
- * completes; a waiting thread so gives its core to whoever can use it (the
- * partner thread, or another job's) instead of spinning for GOMP_SPINCOUNT as
- * an OpenMP barrier does in the default environment. */
+ * LU_SPIN pauses (37 us on the Zen 5 host, ~100 us on Intel) and then sleep
+ * on a futex until the next task completes; a waiting thread so gives its
+ * core to whoever can use it (the partner thread, or another job's) instead
+ * of spinning for GOMP_SPINCOUNT as an OpenMP barrier does in the default
+ * environment. */
 #define LU_CHUNK 32
 #ifndef LU_SPIN
 #define LU_SPIN 2000
