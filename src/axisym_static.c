@@ -1,0 +1,570 @@
+/* axisym_static.c -- the unknowns of each axisymmetric scene, its energy
+ * and constraints, and the Newton solve of the stationarity conditions
+ * (include/axisym.h; docs/axisym.md, "Newton").
+ *
+ * Lagrangian L = F(x) + sum_i lambda_i c_i(x), c_0 = V - V0 (lambda_0 is
+ * minus the pressure), the others the contact line on the substrate, the
+ * sheet's continuity at the line, the rim and the gauge of the cap's centre.
+ * Newton on grad_x L = 0, c = 0 with the bordered matrix
+ *   [ H_L  J^T ] [dx]     [grad_x L]
+ *   [ J    0   ] [dl] = - [   c    ],
+ * solved dense (LAPACKE dgesv), with a backtracking line search on
+ * |grad_x L|^2 + |c|^2 that also rejects unphysical states. */
+#include "axisym.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Gauss points per segment: twice the nodes (no aliasing of the quadratic
+ * parts of the integrands), at most the rule table's 64. */
+static int gauss_points(int n)
+{
+    return 2 * n < 64 ? 2 * n : 64;
+}
+
+void ax_scene_defaults(ax_scene *sc)
+{
+    memset(sc, 0, sizeof *sc);
+    sc->kind = AX_RIGID;
+    sc->theta_eq = M_PI / 2;
+    sc->V0 = 2.0 * M_PI / 3.0;
+    sc->tension = 2.0;
+    sc->R = 2.0;
+    sc->n_cap = AX_N_CAP;
+    sc->n_in = AX_N_IN;
+    sc->n_out = AX_N_OUT;
+}
+
+void ax_model_free(ax_model *M)
+{
+    ax_basis_free(&M->cap);
+    ax_basis_free(&M->in);
+    ax_basis_free(&M->out);
+    free(M->x);
+    free(M->lambda);
+    memset(M, 0, sizeof *M);
+}
+
+/* ---- building the functionals ---- */
+
+static void refs(ax_term *t, int k, const ax_ref *r)
+{
+    t->k = k;
+    for (int i = 0; i < k; i++)
+        t->ref[i] = r[i];
+}
+
+static ax_functional *new_constraint(ax_model *M, const char *name)
+{
+    ax_functional *F = &M->cons[M->m];
+    memset(F, 0, sizeof *F);
+    M->cons_name[M->m++] = name;
+    return F;
+}
+
+/* lhs - rhs = 0 for two locals (continuity and gauge), a third with -1 if given. */
+static void linear_constraint(ax_model *M, const char *name, ax_ref a, ax_ref b, const ax_ref *c,
+                              double target)
+{
+    ax_term *t = ax_add_point(new_constraint(M, name), ax_pt_linear, 1.0);
+    ax_ref r[3] = {a, b, c ? *c : b};
+    refs(t, c ? 3 : 2, r);
+    t->par[0] = 1.0;
+    t->par[1] = -1.0;
+    t->par[2] = c ? -1.0 : 0.0;
+    t->par[AX_PMAX - 1] = -target;
+}
+
+static void cap_terms(ax_model *M)
+{
+    const ax_basis *b = &M->cap;
+    ax_ref r[3] = {ax_ref_field(b, M->o_rho, 0), ax_ref_field(b, M->o_rho, 1),
+                   ax_ref_scalar(M->o_ac)};
+    refs(ax_add_integral(&M->energy, b, ax_cap_area, 1.0), 3, r);
+    refs(ax_add_integral(&M->volume, b, ax_cap_volume, 1.0), 3, r);
+}
+
+/* The contact line at (r_line, z_line) of the substrate; NULL refs: the plane z = 0. */
+static void contact_line(ax_model *M, const ax_ref *r_line, const ax_ref *z_line)
+{
+    ax_ref rho1 = ax_ref_end(&M->cap, M->o_rho, 1, 0), ac = ax_ref_scalar(M->o_ac),
+           z0 = ax_ref_scalar(M->o_z0);
+    if (r_line) {
+        ax_ref r[3] = {rho1, ac, *r_line};
+        refs(ax_add_point(new_constraint(M, "contact line radius"), ax_pt_cl_r, 1.0), 3, r);
+    }
+    ax_ref rz[4] = {rho1, ac, z0, z_line ? *z_line : z0};
+    ax_term *t = ax_add_point(new_constraint(M, "contact line height"), ax_pt_cl_z, 1.0);
+    refs(t, 4, rz);
+    t->par[0] = z_line ? 1.0 : 0.0;
+}
+
+/* The cap's centre halfway between the droplet's top and bottom on the
+ * axis: z0 = (z0 + rho(0) + z_bottom)/2, a point inside any convex droplet. */
+static void centre_gauge(ax_model *M, const ax_ref *z_bottom)
+{
+    linear_constraint(M, "centre gauge", ax_ref_scalar(M->o_z0), ax_ref_end(&M->cap, M->o_rho, 0, 0),
+                      z_bottom, 0.0);
+}
+
+static void rigid_scene(ax_model *M)
+{
+    ax_ref r[2] = {ax_ref_end(&M->cap, M->o_rho, 1, 0), ax_ref_scalar(M->o_ac)};
+    M->wet = ax_add_point(&M->energy, ax_pt_disc_area, -cos(M->sc.theta_eq));
+    refs(M->wet, 2, r);
+    contact_line(M, NULL, NULL);
+    centre_gauge(M, NULL);
+}
+
+static void tension_scene(ax_model *M)
+{
+    const ax_scene *sc = &M->sc;
+    const ax_basis *bi = &M->in, *bo = &M->out;
+    ax_ref a = ax_ref_scalar(M->o_a);
+    ax_ref ri[2] = {ax_ref_field(bi, M->o_in1, 1), a};
+    M->wet = ax_add_integral(&M->energy, bi, ax_graph_in_area, sc->tension - cos(sc->theta_eq));
+    M->wet_base = sc->tension;
+    refs(M->wet, 2, ri);
+    refs(ax_add_integral(&M->volume, bi, ax_graph_in_volume, 1.0), 2, ri);
+    ax_ref ro[2] = {ax_ref_field(bo, M->o_out1, 1), a};
+    ax_term *t = ax_add_integral(&M->energy, bo, ax_graph_out_area, sc->tension);
+    refs(t, 2, ro);
+    t->par[0] = sc->R;
+    ax_ref q1 = ax_ref_end(bi, M->o_in1, 1, 0), q0 = ax_ref_end(bi, M->o_in1, 0, 0);
+    contact_line(M, &a, &q1);
+    linear_constraint(M, "sheet continuity z", q1, ax_ref_end(bo, M->o_out1, 0, 0), NULL, 0.0);
+    ax_ref z_rim = ax_ref_end(bo, M->o_out1, 1, 0);
+    linear_constraint(M, "rim z", z_rim, z_rim, NULL, 0.0); /* 1 - 1 = 0: replaced below */
+    M->cons[M->m - 1].term[0].par[1] = 0.0;
+    centre_gauge(M, &q0);
+}
+
+static void skalak_scene(ax_model *M)
+{
+    const ax_scene *sc = &M->sc;
+    const ax_basis *bi = &M->in, *bo = &M->out;
+    double par[AX_PMAX] = {sc->kS, sc->kA, sc->kb, 8.0 / 3.0, sc->R, 0.0};
+    ax_ref rc = ax_ref_scalar(M->o_a);
+    ax_ref ri[6] = {ax_ref_field(bi, M->o_in1, 0), ax_ref_field(bi, M->o_in1, 1),
+                    ax_ref_field(bi, M->o_in1, 2), ax_ref_field(bi, M->o_in2, 1),
+                    ax_ref_field(bi, M->o_in2, 2), rc};
+    ax_ref ro[6] = {ax_ref_field(bo, M->o_out1, 0), ax_ref_field(bo, M->o_out1, 1),
+                    ax_ref_field(bo, M->o_out1, 2), ax_ref_field(bo, M->o_out2, 1),
+                    ax_ref_field(bo, M->o_out2, 2), rc};
+    ax_term *t[4] = {ax_add_integral(&M->energy, bi, ax_sk_in_energy, 1.0),
+                     ax_add_integral(&M->energy, bi, ax_sk_in_area, -cos(sc->theta_eq)),
+                     ax_add_integral(&M->energy, bo, ax_sk_out_energy, 1.0),
+                     ax_add_integral(&M->volume, bi, ax_sk_in_volume, 1.0)};
+    for (int i = 0; i < 4; i++) {
+        refs(t[i], 6, i == 2 ? ro : ri);
+        memcpy(t[i]->par, par, sizeof par);
+    }
+    M->wet = t[1];
+    ax_ref p1 = ax_ref_end(bi, M->o_in1, 1, 0), q1 = ax_ref_end(bi, M->o_in2, 1, 0);
+    ax_ref q0 = ax_ref_end(bi, M->o_in2, 0, 0);
+    contact_line(M, &p1, &q1);
+    linear_constraint(M, "sheet continuity r", p1, ax_ref_end(bo, M->o_out1, 0, 0), NULL, 0.0);
+    linear_constraint(M, "sheet continuity z", q1, ax_ref_end(bo, M->o_out2, 0, 0), NULL, 0.0);
+    ax_ref r_rim = ax_ref_end(bo, M->o_out1, 1, 0), z_rim = ax_ref_end(bo, M->o_out2, 1, 0);
+    linear_constraint(M, "rim r", r_rim, r_rim, NULL, sc->R * (1.0 + sc->strain));
+    M->cons[M->m - 1].term[0].par[1] = 0.0;
+    linear_constraint(M, "rim z", z_rim, z_rim, NULL, 0.0);
+    M->cons[M->m - 1].term[0].par[1] = 0.0;
+    centre_gauge(M, &q0);
+    if (sc->kb > 0.0) {
+        ax_ref r[5] = {p1, ax_ref_end(bi, M->o_in1, 1, 1), ax_ref_end(bi, M->o_in2, 1, 1),
+                       ax_ref_end(bo, M->o_out1, 0, 1), ax_ref_end(bo, M->o_out2, 0, 1)};
+        refs(ax_add_point(new_constraint(M, "sheet tangent at the line"), ax_pt_tangent, 1.0), 5,
+             r);
+    }
+}
+
+/* ---- the initial state: a hemisphere of contact radius 1 ---- */
+
+static void initial_state(ax_model *M)
+{
+    const ax_scene *sc = &M->sc;
+    double z0 = 0.5, ac = atan2(1.0, -z0);
+    memset(M->x, 0, sizeof(double) * M->n);
+    M->x[M->o_z0] = z0;
+    M->x[M->o_ac] = ac;
+    for (int j = 0; j < M->cap.n; j++) {
+        double al = ac * sqrt(M->cap.node[j]);
+        M->x[M->o_rho + j] = -z0 * cos(al) + sqrt(1.0 - z0 * z0 * sin(al) * sin(al));
+    }
+    if (sc->kind == AX_TENSION) {
+        M->x[M->o_a] = 1.0; /* heights zero */
+    } else if (sc->kind == AX_SKALAK) {
+        double s = 1.0 + sc->strain, rc = 1.0 / s;
+        M->x[M->o_a] = rc;
+        for (int j = 0; j < M->in.n; j++)
+            M->x[M->o_in1 + j] = s * rc;
+        for (int j = 0; j < M->out.n; j++)
+            M->x[M->o_out1 + j] = s * (rc + (sc->R - rc) * M->out.node[j]);
+    }
+}
+
+int ax_model_init(ax_model *M, const ax_scene *sc, ds_err *err)
+{
+    memset(M, 0, sizeof *M);
+    M->sc = *sc;
+    int rc = ax_basis_init(&M->cap, sc->n_cap + 1, gauss_points(sc->n_cap + 1), err);
+    if (rc == DS_OK && sc->kind != AX_RIGID)
+        rc = ax_basis_init(&M->in, sc->n_in + 1, gauss_points(sc->n_in + 1), err);
+    if (rc == DS_OK && sc->kind != AX_RIGID)
+        rc = ax_basis_init(&M->out, sc->n_out + 1, gauss_points(sc->n_out + 1), err);
+    if (rc != DS_OK) {
+        ax_model_free(M);
+        return rc;
+    }
+    int n = 0;
+    M->o_rho = n;
+    n += M->cap.n;
+    M->o_ac = n++;
+    M->o_z0 = n++;
+    M->o_a = M->o_in1 = M->o_in2 = M->o_out1 = M->o_out2 = -1;
+    if (sc->kind != AX_RIGID) {
+        M->o_a = n++;
+        M->o_in1 = n;
+        n += M->in.n;
+        if (sc->kind == AX_SKALAK) {
+            M->o_in2 = n;
+            n += M->in.n;
+        }
+        M->o_out1 = n;
+        n += M->out.n;
+        if (sc->kind == AX_SKALAK) {
+            M->o_out2 = n;
+            n += M->out.n;
+        }
+    }
+    M->n = n;
+    new_constraint(M, "volume"); /* cons[0]: the volume functional itself */
+    cap_terms(M);
+    if (sc->kind == AX_RIGID)
+        rigid_scene(M);
+    else if (sc->kind == AX_TENSION)
+        tension_scene(M);
+    else
+        skalak_scene(M);
+    M->cons[0] = M->volume;
+    M->x = calloc((size_t)n, sizeof(double));
+    M->lambda = calloc(AX_CMAX, sizeof(double));
+    if (!M->x || !M->lambda) {
+        ax_model_free(M);
+        return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+    }
+    initial_state(M);
+    return DS_OK;
+}
+
+double ax_energy(const ax_model *M)
+{
+    return ax_functional_eval(&M->energy, M->x, M->n, NULL, NULL, 0.0);
+}
+
+double ax_volume(const ax_model *M)
+{
+    return ax_functional_eval(&M->volume, M->x, M->n, NULL, NULL, 0.0);
+}
+
+/* ---- Newton ---- */
+
+/* c_i - target_i: the volume's target is V0, the others' are in the terms. */
+static double constraint_value(const ax_model *M, int i, const double *x, double *g, double *H,
+                               double hs)
+{
+    double c = ax_functional_eval(&M->cons[i], x, M->n, g, H, hs);
+    return i == 0 ? c - M->sc.V0 : c;
+}
+
+/* grad_x L into gl, c into c, the constraint gradients into J (m x n) and
+ * H_L into H when non-NULL; returns |grad_x L|^2 + |c|^2. */
+static double kkt_residual(const ax_model *M, const double *x, const double *lam, double *gl,
+                           double *c, double *J, double *H)
+{
+    const int n = M->n, m = M->m;
+    memset(gl, 0, sizeof(double) * n);
+    if (H)
+        memset(H, 0, sizeof(double) * n * n);
+    ax_functional_eval(&M->energy, x, n, gl, H, 1.0);
+    double phi = 0.0;
+    for (int i = 0; i < m; i++) {
+        double *Ji = J + (size_t)i * n;
+        memset(Ji, 0, sizeof(double) * n);
+        c[i] = constraint_value(M, i, x, Ji, H, lam[i]);
+        for (int j = 0; j < n; j++)
+            gl[j] += lam[i] * Ji[j];
+        phi += c[i] * c[i];
+    }
+    for (int j = 0; j < n; j++)
+        phi += gl[j] * gl[j];
+    return phi;
+}
+
+/* States the parametrisation cannot carry: a ray of the cap through the
+ * centre, a cap that folds over, a sheet that reaches the axis or the rim. */
+static int admissible(const ax_model *M, const double *x)
+{
+    if (!(x[M->o_ac] > 0.0 && x[M->o_ac] < M_PI))
+        return 0;
+    for (int j = 0; j < M->cap.n; j++)
+        if (!(x[M->o_rho + j] > 0.0))
+            return 0;
+    if (M->o_a >= 0 && !(x[M->o_a] > 0.0 && x[M->o_a] < M->sc.R))
+        return 0;
+    if (M->sc.kind == AX_SKALAK)
+        for (int j = 0; j < M->in.n; j++)
+            if (!(x[M->o_in1 + j] > 0.0))
+                return 0;
+    return 1;
+}
+
+static double max_abs(const double *v, int n)
+{
+    double a = 0.0;
+    for (int i = 0; i < n; i++)
+        a = fmax(a, fabs(v[i]));
+    return a;
+}
+
+/* Least-squares multipliers for the state: J J^T lambda = -J grad F. */
+static void initial_multipliers(ax_model *M, double *gl, double *c, double *J)
+{
+    const int n = M->n, m = M->m;
+    double zero[AX_CMAX] = {0}, A[AX_CMAX * AX_CMAX], b[AX_CMAX];
+    kkt_residual(M, M->x, zero, gl, c, J, NULL);
+    for (int i = 0; i < m; i++) {
+        b[i] = 0.0;
+        for (int j = 0; j < n; j++)
+            b[i] -= J[(size_t)i * n + j] * gl[j];
+        for (int k = 0; k < m; k++) {
+            double s = 0.0;
+            for (int j = 0; j < n; j++)
+                s += J[(size_t)i * n + j] * J[(size_t)k * n + j];
+            A[i * m + k] = s;
+        }
+    }
+    lapack_int ipiv[AX_CMAX];
+    if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, ipiv, b, 1) == 0)
+        memcpy(M->lambda, b, sizeof(double) * m);
+}
+
+static int newton(ax_model *M, ds_err *err)
+{
+    const int n = M->n, m = M->m, N = n + m;
+    double w0 = omp_get_wtime();
+    double *H = malloc(sizeof(double) * n * n), *K = malloc(sizeof(double) * N * N);
+    double *gl = malloc(sizeof(double) * n), *J = malloc(sizeof(double) * m * n);
+    double *rhs = malloc(sizeof(double) * N), *xt = malloc(sizeof(double) * n);
+    double *glt = malloc(sizeof(double) * n), *Jt = malloc(sizeof(double) * m * n);
+    lapack_int *ipiv = malloc(sizeof(lapack_int) * N);
+    double c[AX_CMAX], ct[AX_CMAX], lt[AX_CMAX];
+    int rc = DS_OK;
+    if (!H || !K || !gl || !J || !rhs || !xt || !glt || !Jt || !ipiv) {
+        rc = DS_FAIL(err, DS_ENUMERIC, "out of memory");
+        goto done;
+    }
+    initial_multipliers(M, gl, c, J);
+    M->converged = 0;
+    for (M->iterations = 0;; M->iterations++) {
+        double phi = kkt_residual(M, M->x, M->lambda, gl, c, J, H);
+        M->residual = max_abs(gl, n);
+        M->cons_residual = max_abs(c, m);
+        if (!isfinite(phi)) {
+            rc = DS_FAIL(err, DS_ENUMERIC, "axisymmetric Newton: non-finite residual at iteration %d",
+                         M->iterations);
+            goto done;
+        }
+        if (M->residual <= AX_TOL && M->cons_residual <= AX_TOL) {
+            M->converged = 1;
+            break;
+        }
+        if (M->iterations >= AX_MAXIT)
+            break;
+        for (int i = 0; i < N; i++)
+            for (int j = 0; j < N; j++) {
+                double v = 0.0;
+                if (i < n && j < n)
+                    v = H[(size_t)i * n + j];
+                else if (i < n && j >= n)
+                    v = J[(size_t)(j - n) * n + i];
+                else if (i >= n && j < n)
+                    v = J[(size_t)(i - n) * n + j];
+                K[(size_t)i * N + j] = v;
+            }
+        for (int i = 0; i < n; i++)
+            rhs[i] = -gl[i];
+        for (int i = 0; i < m; i++)
+            rhs[n + i] = -c[i];
+        if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, N, 1, K, N, ipiv, rhs, 1) != 0) {
+            rc = DS_FAIL(err, DS_ENUMERIC,
+                         "axisymmetric Newton: singular bordered matrix at iteration %d (residual "
+                         "%.3g)", M->iterations, M->residual);
+            goto done;
+        }
+        double step = 1.0;
+        int accepted = 0;
+
+        for (int ls = 0; ls < 40 && !accepted; ls++, step *= 0.5) {
+            for (int j = 0; j < n; j++)
+                xt[j] = M->x[j] + step * rhs[j];
+            for (int i = 0; i < m; i++)
+                lt[i] = M->lambda[i] + step * rhs[n + i];
+            if (!admissible(M, xt))
+                continue;
+            double pt = kkt_residual(M, xt, lt, glt, ct, Jt, NULL);
+            if (isfinite(pt) && pt <= (1.0 - 1e-4 * step) * phi)
+                accepted = 1;
+        }
+        if (!accepted) /* at rounding level the residual no longer falls: the state stands */
+            break;
+        memcpy(M->x, xt, sizeof(double) * n);
+        memcpy(M->lambda, lt, sizeof(double) * m);
+    }
+    if (!M->converged && !(M->residual <= 1e3 * AX_TOL && M->cons_residual <= 1e3 * AX_TOL))
+        rc = DS_FAIL(err, DS_ENUMERIC,
+                     "axisymmetric Newton did not converge: residual %.3g, constraints %.3g after "
+                     "%d iterations", M->residual, M->cons_residual, M->iterations);
+done:
+    M->wall_s = omp_get_wtime() - w0;
+    free(H);
+    free(K);
+    free(gl);
+    free(J);
+    free(rhs);
+    free(xt);
+    free(glt);
+    free(Jt);
+    free(ipiv);
+    return rc;
+}
+
+/* ---- meridian points ---- */
+
+void ax_cap_point(const ax_model *M, double v, double *r, double *z)
+{
+    double rho;
+    ax_basis_eval(&M->cap, M->x + M->o_rho, v, &rho, NULL, NULL);
+    double al = M->x[M->o_ac] * sqrt(v);
+    *r = rho * sin(al);
+    *z = M->x[M->o_z0] + rho * cos(al);
+}
+
+void ax_sheet_point(const ax_model *M, int outside, double s, double *r, double *z, double *ls,
+                    double *lp, double *rho, double *tangent)
+{
+    const ax_scene *sc = &M->sc;
+    double a = M->x[M->o_a], u = sqrt(s);
+    double f1, f1s, f2, f2s;
+    const ax_basis *b = outside ? &M->out : &M->in;
+    int o1 = outside ? M->o_out1 : M->o_in1, o2 = outside ? M->o_out2 : M->o_in2;
+    if (sc->kind == AX_TENSION) { /* Monge form over fixed radii */
+        ax_basis_eval(b, M->x + o1, s, &f2, &f2s, NULL);
+        double dr = outside ? sc->R - a : a;
+        *r = outside ? a + dr * s : a * u;
+        *z = f2;
+        double dzdr = outside ? f2s / dr : (u > 0 ? f2s * 2.0 * u / a : 0.0);
+        double L = sqrt(1.0 + dzdr * dzdr);
+        *ls = *lp = 1.0;
+        *rho = *r;
+        tangent[0] = 1.0 / L;
+        tangent[1] = dzdr / L;
+        return;
+    }
+    ax_basis_eval(b, M->x + o1, s, &f1, &f1s, NULL);
+    ax_basis_eval(b, M->x + o2, s, &f2, &f2s, NULL);
+    double rt, zt, dref;
+    if (outside) {
+        dref = sc->R - a;
+        *rho = a + dref * s;
+        *r = f1;
+        rt = f1s;
+        zt = f2s;
+    } else { /* r = u P(v), z = Q(v), per du */
+        dref = a;
+        *rho = a * u;
+        *r = u * f1;
+        rt = f1 + 2.0 * s * f1s;
+        zt = 2.0 * u * f2s;
+    }
+    *z = f2;
+    double L = sqrt(rt * rt + zt * zt);
+    *ls = L / dref;
+    *lp = outside ? f1 / *rho : f1 / a;
+    tangent[0] = rt / L;
+    tangent[1] = zt / L;
+}
+
+/* The continuation's scene at s in [0, 1]: the Young angle from 90 deg,
+ * and a tension sheet from T0 = max(T, AX_T0) down to T geometrically (at
+ * T0 the lens is nearly the hemisphere of the initial state).  Both enter
+ * only through term factors. */
+#define AX_T0 16.0
+
+static void set_homotopy(ax_model *M, double s)
+{
+    const ax_scene *sc = &M->sc;
+    double th = M_PI / 2 + s * (sc->theta_eq - M_PI / 2);
+    double T = sc->tension;
+    if (sc->kind == AX_TENSION) {
+        double T0 = fmax(T, AX_T0);
+        T = T0 * pow(T / T0, s);
+        M->wet_base = T;
+        for (int i = 0; i < M->energy.nterm; i++)
+            if (M->energy.term[i].f == ax_graph_out_area)
+                M->energy.term[i].scale = T;
+    }
+    M->wet->scale = M->wet_base - cos(th);
+}
+
+/* Newton from the hemisphere; where that fails (the hemisphere outside
+ * Newton's basin: 150 deg on the plane, the lens), continuation from s = 0
+ * (set_homotopy) to 1, each stage solved from the last, the stage halved
+ * where Newton fails. */
+int ax_solve(ax_model *M, ds_err *err)
+{
+    double w0 = omp_get_wtime();
+    /* the lens is far from the hemisphere on a flat sheet: straight to the
+     * continuation */
+    int rc = M->sc.kind == AX_TENSION ? DS_ENUMERIC : newton(M, err);
+    int its = M->iterations;
+    if (rc == DS_ENUMERIC) {
+        double *x0 = malloc(sizeof(double) * M->n), l0[AX_CMAX];
+        if (!x0)
+            return DS_FAIL(err, DS_ENUMERIC, "out of memory");
+        memset(M->lambda, 0, sizeof(double) * AX_CMAX);
+        initial_state(M);
+        double s = 0.0, ds = 0.25;
+        set_homotopy(M, s);
+        rc = newton(M, err);
+        its += M->iterations;
+        while (rc == DS_OK && s < 1.0) {
+            memcpy(x0, M->x, sizeof(double) * M->n);
+            memcpy(l0, M->lambda, sizeof l0);
+            double s1 = fmin(1.0, s + ds);
+            set_homotopy(M, s1);
+            rc = newton(M, err);
+            its += M->iterations;
+            if (rc == DS_OK) {
+                s = s1;
+                ds *= 1.5;
+            } else if (ds > 1.0 / 1024) {
+                memcpy(M->x, x0, sizeof(double) * M->n);
+                memcpy(M->lambda, l0, sizeof l0);
+                ds *= 0.5;
+                rc = DS_OK;
+            }
+        }
+        set_homotopy(M, 1.0);
+        free(x0);
+    }
+    if (rc == DS_OK)
+        memset(err, 0, sizeof *err); /* a failed first attempt is not the answer's */
+    M->iterations = its;
+    M->wall_s = omp_get_wtime() - w0;
+    return rc;
+}
