@@ -73,9 +73,11 @@ typedef struct ax_model {
     const char *cons_name[AX_CMAX];
     ax_term *wet;               /* the wetted area's term: scale wet_base - cos(theta_eq) */
     double wet_base;
+    ax_term *rim;               /* Skalak: the rim's radial condition (its target moves) */
     /* result of ax_solve */
     int iterations, converged;
     double residual;            /* max |grad_x L|: the unbalanced generalised force */
+    double force_scale;         /* max(1, max |grad F|): residual <= AX_TOL force_scale */
     double cons_residual;       /* max |c| */
     double wall_s;
 } ax_model;
@@ -86,7 +88,7 @@ int ax_model_init(ax_model *M, const ax_scene *sc, ds_err *err);
 void ax_model_free(ax_model *M);
 
 /* Newton to a stationary point; DS_ENUMERIC if it fails.  Convergence:
- * residual and cons_residual below AX_TOL. */
+ * residual below AX_TOL force_scale and cons_residual below AX_TOL. */
 #define AX_TOL 1e-10
 #define AX_MAXIT 200
 int ax_solve(ax_model *M, ds_err *err);

@@ -170,7 +170,8 @@ static void skalak_scene(ax_model *M)
     linear_constraint(M, "sheet continuity z", q1, ax_ref_end(bo, M->o_out2, 0, 0), NULL, 0.0);
     ax_ref r_rim = ax_ref_end(bo, M->o_out1, 1, 0), z_rim = ax_ref_end(bo, M->o_out2, 1, 0);
     linear_constraint(M, "rim r", r_rim, r_rim, NULL, sc->R * (1.0 + sc->strain));
-    M->cons[M->m - 1].term[0].par[1] = 0.0;
+    M->rim = &M->cons[M->m - 1].term[0];
+    M->rim->par[1] = 0.0;
     linear_constraint(M, "rim z", z_rim, z_rim, NULL, 0.0);
     M->cons[M->m - 1].term[0].par[1] = 0.0;
     centre_gauge(M, &q0);
@@ -184,7 +185,7 @@ static void skalak_scene(ax_model *M)
 
 /* ---- the initial state: a hemisphere of contact radius 1 ---- */
 
-static void initial_state(ax_model *M)
+static void initial_state(ax_model *M, double strain)
 {
     const ax_scene *sc = &M->sc;
     double z0 = 0.5, ac = atan2(1.0, -z0);
@@ -198,7 +199,7 @@ static void initial_state(ax_model *M)
     if (sc->kind == AX_TENSION) {
         M->x[M->o_a] = 1.0; /* heights zero */
     } else if (sc->kind == AX_SKALAK) {
-        double s = 1.0 + sc->strain, rc = 1.0 / s;
+        double s = 1.0 + strain, rc = 1.0 / s;
         M->x[M->o_a] = rc;
         for (int j = 0; j < M->in.n; j++)
             M->x[M->o_in1 + j] = s * rc;
@@ -257,7 +258,7 @@ int ax_model_init(ax_model *M, const ax_scene *sc, ds_err *err)
         ax_model_free(M);
         return DS_FAIL(err, DS_ENUMERIC, "out of memory");
     }
-    initial_state(M);
+    initial_state(M, sc->strain);
     return DS_OK;
 }
 
@@ -282,15 +283,21 @@ static double constraint_value(const ax_model *M, int i, const double *x, double
 }
 
 /* grad_x L into gl, c into c, the constraint gradients into J (m x n) and
- * H_L into H when non-NULL; returns |grad_x L|^2 + |c|^2. */
+ * H_L into H when non-NULL; *fscale (if non-NULL) = max(1, max |grad F|),
+ * the force scale of the stopping test.  Returns |grad_x L|^2 + |c|^2. */
 static double kkt_residual(const ax_model *M, const double *x, const double *lam, double *gl,
-                           double *c, double *J, double *H)
+                           double *c, double *J, double *H, double *fscale)
 {
     const int n = M->n, m = M->m;
     memset(gl, 0, sizeof(double) * n);
     if (H)
         memset(H, 0, sizeof(double) * n * n);
     ax_functional_eval(&M->energy, x, n, gl, H, 1.0);
+    if (fscale) {
+        *fscale = 1.0;
+        for (int j = 0; j < n; j++)
+            *fscale = fmax(*fscale, fabs(gl[j]));
+    }
     double phi = 0.0;
     for (int i = 0; i < m; i++) {
         double *Ji = J + (size_t)i * n;
@@ -336,7 +343,7 @@ static void initial_multipliers(ax_model *M, double *gl, double *c, double *J)
 {
     const int n = M->n, m = M->m;
     double zero[AX_CMAX] = {0}, A[AX_CMAX * AX_CMAX], b[AX_CMAX];
-    kkt_residual(M, M->x, zero, gl, c, J, NULL);
+    kkt_residual(M, M->x, zero, gl, c, J, NULL, NULL);
     for (int i = 0; i < m; i++) {
         b[i] = 0.0;
         for (int j = 0; j < n; j++)
@@ -352,6 +359,38 @@ static void initial_multipliers(ax_model *M, double *gl, double *c, double *J)
     if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, ipiv, b, 1) == 0)
         memcpy(M->lambda, b, sizeof(double) * m);
 }
+
+/* Solve [H + mu I, J^T; J, 0] [dx; dl] = -[gl; c] into rhs (n + m). */
+static int bordered_solve(int n, int m, const double *H, const double *J, const double *gl,
+                          const double *c, double mu, double *K, double *rhs, lapack_int *ipiv)
+{
+    const int N = n + m;
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            double v = 0.0;
+            if (i < n && j < n)
+                v = H[(size_t)i * n + j] + (i == j ? mu : 0.0);
+            else if (i < n && j >= n)
+                v = J[(size_t)(j - n) * n + i];
+            else if (i >= n && j < n)
+                v = J[(size_t)(i - n) * n + j];
+            K[(size_t)i * N + j] = v;
+        }
+    for (int i = 0; i < n; i++)
+        rhs[i] = -gl[i];
+    for (int i = 0; i < m; i++)
+        rhs[n + i] = -c[i];
+    return LAPACKE_dgesv(LAPACK_ROW_MAJOR, N, 1, K, N, ipiv, rhs, 1) == 0;
+}
+
+/* Levenberg-Marquardt steps on the KKT system: the step of H + mu I (mu
+ * from 0, tenfold up while no step of up to AX_LS halvings lowers the
+ * residual, tenfold down after each accepted step).  A flat sheet with
+ * little tension has almost no out-of-plane stiffness: its Newton step is
+ * far outside the region where the linearisation holds, and mu keeps it
+ * in; near the solution mu = 0 and the iteration is Newton's. */
+#define AX_LS 4
+#define AX_MU0 1e-8
 
 static int newton(ax_model *M, ds_err *err)
 {
@@ -370,65 +409,61 @@ static int newton(ax_model *M, ds_err *err)
     }
     initial_multipliers(M, gl, c, J);
     M->converged = 0;
+    double mu = 0.0, fscale = 1.0;
     for (M->iterations = 0;; M->iterations++) {
-        double phi = kkt_residual(M, M->x, M->lambda, gl, c, J, H);
+        double phi = kkt_residual(M, M->x, M->lambda, gl, c, J, H, &fscale);
         M->residual = max_abs(gl, n);
         M->cons_residual = max_abs(c, m);
+        M->force_scale = fscale;
         if (!isfinite(phi)) {
             rc = DS_FAIL(err, DS_ENUMERIC, "axisymmetric Newton: non-finite residual at iteration %d",
                          M->iterations);
             goto done;
         }
-        if (M->residual <= AX_TOL && M->cons_residual <= AX_TOL) {
+        if (M->residual <= AX_TOL * fscale && M->cons_residual <= AX_TOL) {
             M->converged = 1;
             break;
         }
         if (M->iterations >= AX_MAXIT)
             break;
-        for (int i = 0; i < N; i++)
-            for (int j = 0; j < N; j++) {
-                double v = 0.0;
-                if (i < n && j < n)
-                    v = H[(size_t)i * n + j];
-                else if (i < n && j >= n)
-                    v = J[(size_t)(j - n) * n + i];
-                else if (i >= n && j < n)
-                    v = J[(size_t)(i - n) * n + j];
-                K[(size_t)i * N + j] = v;
-            }
-        for (int i = 0; i < n; i++)
-            rhs[i] = -gl[i];
-        for (int i = 0; i < m; i++)
-            rhs[n + i] = -c[i];
-        if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, N, 1, K, N, ipiv, rhs, 1) != 0) {
-            rc = DS_FAIL(err, DS_ENUMERIC,
-                         "axisymmetric Newton: singular bordered matrix at iteration %d (residual "
-                         "%.3g)", M->iterations, M->residual);
-            goto done;
-        }
-        double step = 1.0;
+        double hdiag = 0.0;
+        for (int j = 0; j < n; j++)
+            hdiag = fmax(hdiag, fabs(H[(size_t)j * n + j]));
         int accepted = 0;
-
-        for (int ls = 0; ls < 40 && !accepted; ls++, step *= 0.5) {
-            for (int j = 0; j < n; j++)
-                xt[j] = M->x[j] + step * rhs[j];
-            for (int i = 0; i < m; i++)
-                lt[i] = M->lambda[i] + step * rhs[n + i];
-            if (!admissible(M, xt))
-                continue;
-            double pt = kkt_residual(M, xt, lt, glt, ct, Jt, NULL);
-            if (isfinite(pt) && pt <= (1.0 - 1e-4 * step) * phi)
-                accepted = 1;
+        for (int tries = 0; tries < 30 && !accepted; tries++) {
+            if (!bordered_solve(n, m, H, J, gl, c, mu, K, rhs, ipiv)) {
+                rc = DS_FAIL(err, DS_ENUMERIC,
+                             "axisymmetric Newton: singular bordered matrix at iteration %d "
+                             "(residual %.3g)", M->iterations, M->residual);
+                goto done;
+            }
+            double step = 1.0;
+            for (int ls = 0; ls <= AX_LS && !accepted; ls++, step *= 0.5) {
+                for (int j = 0; j < n; j++)
+                    xt[j] = M->x[j] + step * rhs[j];
+                for (int i = 0; i < m; i++)
+                    lt[i] = M->lambda[i] + step * rhs[n + i];
+                if (!admissible(M, xt))
+                    continue;
+                double pt = kkt_residual(M, xt, lt, glt, ct, Jt, NULL, NULL);
+                if (isfinite(pt) && pt <= (1.0 - 1e-4 * step) * phi)
+                    accepted = 1;
+            }
+            if (accepted)
+                mu = mu > AX_MU0 * hdiag ? 0.1 * mu : 0.0;
+            else
+                mu = mu > 0.0 ? 10.0 * mu : AX_MU0 * hdiag;
         }
         if (!accepted) /* at rounding level the residual no longer falls: the state stands */
             break;
         memcpy(M->x, xt, sizeof(double) * n);
         memcpy(M->lambda, lt, sizeof(double) * m);
     }
-    if (!M->converged && !(M->residual <= 1e3 * AX_TOL && M->cons_residual <= 1e3 * AX_TOL))
+    if (!M->converged && !(M->residual <= 1e3 * AX_TOL * fscale && M->cons_residual <= 1e3 * AX_TOL))
         rc = DS_FAIL(err, DS_ENUMERIC,
-                     "axisymmetric Newton did not converge: residual %.3g, constraints %.3g after "
-                     "%d iterations", M->residual, M->cons_residual, M->iterations);
+                     "axisymmetric Newton did not converge: residual %.3g (force scale %.3g), "
+                     "constraints %.3g after %d iterations", M->residual, fscale,
+                     M->cons_residual, M->iterations);
 done:
     M->wall_s = omp_get_wtime() - w0;
     free(H);
@@ -499,11 +534,20 @@ void ax_sheet_point(const ax_model *M, int outside, double s, double *r, double 
     tangent[1] = zt / L;
 }
 
-/* The continuation's scene at s in [0, 1]: the Young angle from 90 deg,
- * and a tension sheet from T0 = max(T, AX_T0) down to T geometrically (at
- * T0 the lens is nearly the hemisphere of the initial state).  Both enter
- * only through term factors. */
+/* The continuation's scene at s in [0, 1]: the Young angle from 90 deg;
+ * a tension sheet from T0 = max(T, AX_T0) down to T geometrically (at T0
+ * the lens is nearly the hemisphere of the initial state); a Skalak sheet
+ * from the pre-stretch AX_STRAIN0 down to its strain (a flat sheet without
+ * tension has no out-of-plane stiffness but kb: Newton's first step under
+ * the contact line's pull would be out of all proportion).  All enter only
+ * through term factors and the rim's target. */
 #define AX_T0 16.0
+#define AX_STRAIN0 0.05
+
+static double homotopy_strain(const ax_scene *sc, double s)
+{
+    return sc->strain + fmax(0.0, AX_STRAIN0 - sc->strain) * (1.0 - s);
+}
 
 static void set_homotopy(ax_model *M, double s)
 {
@@ -518,6 +562,8 @@ static void set_homotopy(ax_model *M, double s)
             if (M->energy.term[i].f == ax_graph_out_area)
                 M->energy.term[i].scale = T;
     }
+    if (sc->kind == AX_SKALAK)
+        M->rim->par[AX_PMAX - 1] = -sc->R * (1.0 + homotopy_strain(sc, s));
     M->wet->scale = M->wet_base - cos(th);
 }
 
@@ -528,8 +574,8 @@ static void set_homotopy(ax_model *M, double s)
 int ax_solve(ax_model *M, ds_err *err)
 {
     double w0 = omp_get_wtime();
-    /* the lens is far from the hemisphere on a flat sheet: straight to the
-     * continuation */
+    /* the lens and the sheet's response are far from the hemisphere on a
+     * flat sheet: straight to the continuation */
     int rc = M->sc.kind == AX_TENSION ? DS_ENUMERIC : newton(M, err);
     int its = M->iterations;
     if (rc == DS_ENUMERIC) {
@@ -537,7 +583,7 @@ int ax_solve(ax_model *M, ds_err *err)
         if (!x0)
             return DS_FAIL(err, DS_ENUMERIC, "out of memory");
         memset(M->lambda, 0, sizeof(double) * AX_CMAX);
-        initial_state(M);
+        initial_state(M, M->sc.kind == AX_SKALAK ? homotopy_strain(&M->sc, 0.0) : 0.0);
         double s = 0.0, ds = 0.25;
         set_homotopy(M, s);
         rc = newton(M, err);
