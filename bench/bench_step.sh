@@ -13,11 +13,11 @@ for proto in rigid clamped; do
     steps=10; [ $mesh = fine ] && steps=3
     for thr in 1 2; do
       tag="${proto}_${mesh}_${thr}t"
-      OMP_NUM_THREADS=$thr "$bin" bench --protocol $proto --mesh $mesh --steps $steps \
+      OMP_NUM_THREADS=$thr "$bin" bench --model 3d --protocol $proto --mesh $mesh --steps $steps \
         --threads $thr > "$out/step_$tag.json.tmp"
       mv "$out/step_$tag.json.tmp" "$out/step_$tag.json"
       hyperfine --warmup 1 --runs 3 --export-json "$out/hyperfine_step_$tag.json" \
-        "OMP_NUM_THREADS=$thr $bin bench --protocol $proto --mesh $mesh --steps $steps --threads $thr" \
+        "OMP_NUM_THREADS=$thr $bin bench --model 3d --protocol $proto --mesh $mesh --steps $steps --threads $thr" \
         > /dev/null
       echo "step $tag: $(cat "$out/step_$tag.json")"
     done

@@ -11,6 +11,9 @@ enum protocol_id {
 };
 enum lateral_bc { LATERAL_CLAMPED = 1, LATERAL_CONTROLLED, LATERAL_FREE };
 enum command_id { CMD_RUN = 1, CMD_BENCH, CMD_HELP, CMD_VERSION };
+/* --model: auto (default, 0) picks the axisymmetric model where it answers
+ * the question (include/model.h) */
+enum model_id { MODEL_AUTO = 0, MODEL_3D, MODEL_AXISYM };
 
 typedef struct ds_params {
     int command;            /* CMD_* */
@@ -27,9 +30,16 @@ typedef struct ds_params {
     int fine;               /* 0 coarse, 1 fine mesh */
     char drop_mesh[256];    /* empty: meshes/drop_<coarse|fine>.msh */
     char sheet_mesh[256];   /* empty: meshes/sheet_<coarse|fine>.msh */
+    int drop_mesh_given;    /* --drop-mesh / --sheet-mesh given: a user's 3D scene */
+    int sheet_mesh_given;
+    int sheet_disc;         /* 0: the square of SPEC (side 4); 1: a disc (--sheet-shape disc) */
+    double sheet_radius;    /* disc radius (--sheet-radius, default 2) */
+    int sheet_radius_given;
+    int model;              /* MODEL_* (--model) */
     /* time integration */
     double dt;              /* fixed step (> 0) or 0 for automatic */
     double t_end;           /* end time cap; the run stops earlier at equilibrium */
+    int t_end_given;        /* --t-end given: the question is about the dynamics */
     double t_relax;         /* relaxation before stretching (0.05) */
     double strain_rate;     /* de/dt of the stretching stage */
     int explicit_step;      /* 1: explicit Euler (--scheme explicit), 0: semi-implicit */
@@ -91,5 +101,6 @@ double params_kb(const ds_params *p);
 
 const char *params_protocol_name(int protocol);
 const char *params_lateral_name(int lateral);
+const char *params_model_name(int model);
 
 #endif

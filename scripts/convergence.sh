@@ -31,8 +31,8 @@ hcl() { case $1 in coarse) echo 0.2 ;; g1|g1i|r1|r1f) echo 0.1 ;; g2|g2i|r2|r2f)
 for drop in ${DROPS:-coarse}; do
   for case in ${CASES:-lens2 lens4 clamped}; do
     case $case in
-      lens2) args="--protocol tension --tension 2 --theta-eq 90" ;;
-      lens4) args="--protocol tension --tension 4 --theta-eq 90" ;;
+      lens2) args="--model 3d --protocol tension --tension 2 --theta-eq 90" ;;
+      lens4) args="--model 3d --protocol tension --tension 4 --theta-eq 90" ;;
       clamped) args="--protocol clamped --thickness 0.02 --theta-eq 90" ;;
     esac
     for sheet in ${SHEETS:-coarse g1 g2 g3 g4 g1i g2i g3i g4i r1 r2 r3 r4}; do

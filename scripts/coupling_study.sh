@@ -29,8 +29,8 @@ for cfg in 0:0 1:0 1.25:0 1.5:0 2:0 1.25:2 1.25:2.5 1.25:3 1.1:2.5; do
     mesh=coarse; tend=1.5
     case $scene in
       # the smooth transfer is what this study varies (the lens's default is the ring)
-      lens) args="--protocol tension --tension 2 --theta-eq 90 --contact-transfer smooth" ;;
-      lens_fine) args="--protocol tension --tension 2 --theta-eq 90 --contact-transfer smooth"; mesh=fine; tend=2 ;;
+      lens) args="--model 3d --protocol tension --tension 2 --theta-eq 90 --contact-transfer smooth" ;;
+      lens_fine) args="--model 3d --protocol tension --tension 2 --theta-eq 90 --contact-transfer smooth"; mesh=fine; tend=2 ;;
       clamped) args="--protocol clamped --thickness 0.02 --theta-eq 90" ;;
       thin) args="--protocol clamped --thickness 0.01 --theta-eq 60"; tend=2 ;;
     esac

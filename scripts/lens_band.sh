@@ -42,7 +42,7 @@ for cfg in ${CONFIGS:-coarse:g2i:0 fine:g2i:0 fine:g3i:0 fine:g4i:2.5 coarse:r2:
     rm -rf "$dir"
     # sheets r*: the ring transfer (the lens's default; across unused)
     case $sheet in r*) xfer="--contact-transfer ring" ;; *) xfer="--contact-transfer smooth --coupling-across $across" ;; esac
-    "$bin" run --protocol tension --tension 2 --theta-eq 90 $xfer --drop-mesh "$mesh" \
+    "$bin" run --model 3d --protocol tension --tension 2 --theta-eq 90 $xfer --drop-mesh "$mesh" \
       --sheet-mesh meshes/sheet_$sheet.msh --t-end 3 \
       --threads ${THREADS:-2} --quiet --out "$dir"
     rc=$?

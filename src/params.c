@@ -29,6 +29,7 @@ void params_defaults(ds_params *p)
     p->strain = 0.0;
     p->lateral = LATERAL_CLAMPED;
     p->tension = 2.0;
+    p->sheet_radius = 2.0;
     p->coupling_radius = 1.25;
     p->coupling_line = 2.5;
     p->contact_ring = -1; /* not given: ring for the tension protocol (finish) */
@@ -62,7 +63,11 @@ static const char *const protocol_names[] = {
 static const char *const lateral_names[] = {
     [LATERAL_CLAMPED] = "clamped", [LATERAL_CONTROLLED] = "controlled", [LATERAL_FREE] = "free",
 };
+static const char *const model_names[] = {
+    [MODEL_AUTO] = "auto", [MODEL_3D] = "3d", [MODEL_AXISYM] = "axisym",
+};
 #define N_PROTOCOL ((int)(sizeof protocol_names / sizeof protocol_names[0]))
+#define N_MODEL ((int)(sizeof model_names / sizeof model_names[0]))
 #define N_LATERAL ((int)(sizeof lateral_names / sizeof lateral_names[0]))
 
 const char *params_protocol_name(int protocol)
@@ -77,6 +82,13 @@ const char *params_lateral_name(int lateral)
     if (lateral < 1 || lateral >= N_LATERAL)
         return "unknown";
     return lateral_names[lateral];
+}
+
+const char *params_model_name(int model)
+{
+    if (model < 0 || model >= N_MODEL)
+        return "unknown";
+    return model_names[model];
 }
 
 static int lookup_name(const char *const *names, int n, const char *s)
@@ -245,10 +257,36 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
 {
     *known = 1;
     double x = 0.0;
-    if (strcmp(o, "--drop-mesh") == 0)
+    if (strcmp(o, "--drop-mesh") == 0) {
+        p->drop_mesh_given = 1;
         return copy_path(o, v, p->drop_mesh, sizeof p->drop_mesh, err);
-    if (strcmp(o, "--sheet-mesh") == 0)
+    }
+    if (strcmp(o, "--sheet-mesh") == 0) {
+        p->sheet_mesh_given = 1;
         return copy_path(o, v, p->sheet_mesh, sizeof p->sheet_mesh, err);
+    }
+    if (strcmp(o, "--model") == 0) {
+        if (strcmp(v, "auto") == 0 || strcmp(v, "3d") == 0 || strcmp(v, "axisym") == 0) {
+            p->model = v[0] == 'a' ? (v[1] == 'u' ? MODEL_AUTO : MODEL_AXISYM) : MODEL_3D;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --model: unknown model '%s' (3d, axisym, auto)", v);
+    }
+    if (strcmp(o, "--sheet-shape") == 0) {
+        if (strcmp(v, "square") == 0 || strcmp(v, "disc") == 0) {
+            p->sheet_disc = strcmp(v, "disc") == 0;
+            return DS_OK;
+        }
+        return DS_FAIL(err, DS_EINPUT, "option --sheet-shape: unknown shape '%s' (square, disc)",
+                       v);
+    }
+    if (strcmp(o, "--sheet-radius") == 0) {
+        DS_TRY(parse_double(o, v, &x, err));
+        p->sheet_radius = x;
+        p->sheet_radius_given = 1;
+        return check_range(o, v, x >= 1.5 && x <= 50.0,
+                           "in [1.5, 50] (the sheet must reach beyond the droplet)", err);
+    }
     if (strcmp(o, "--out") == 0)
         return copy_path(o, v, p->out_dir, sizeof p->out_dir, err);
     if (strcmp(o, "--dt") == 0) {
@@ -259,6 +297,7 @@ static int set_run_value(ds_params *p, const char *o, const char *v, int *known,
     if (strcmp(o, "--t-end") == 0) {
         DS_TRY(parse_double(o, v, &x, err));
         p->t_end = x;
+        p->t_end_given = 1;
         return check_range(o, v, x > 0.0, "> 0", err);
     }
     if (strcmp(o, "--t-relax") == 0) {
@@ -412,7 +451,10 @@ static void fill_default_meshes(ds_params *p)
         else
             snprintf(p->drop_mesh, sizeof p->drop_mesh, "meshes/drop_%s.msh", level);
     }
-    if (!p->sheet_mesh[0] && p->contact_ring > 0)
+    if (!p->sheet_mesh[0] && p->sheet_disc)
+        /* the disc sheets of make meshes (meshes/sheet_disc.geo), one per radius */
+        snprintf(p->sheet_mesh, sizeof p->sheet_mesh, "meshes/sheet_disc_R%g.msh", p->sheet_radius);
+    else if (!p->sheet_mesh[0] && p->contact_ring > 0)
         /* the ring's sheets: the line at 0.05, under the base at most 0.1 for
          * the coarse droplet and 0.05 for the fine one, so that the base's
          * transfer has the quadratic basis on both (QUAD_R1, coupling.c) */
@@ -444,6 +486,10 @@ static int finish(ds_params *p, int have_protocol, ds_err *err)
                        "option --contact-transfer ring: only with --protocol tension (the ring "
                        "moves sheet vertices in the plane, which a Skalak sheet would have to "
                        "remap; docs/model.md section 8)");
+    if (p->sheet_radius_given && !p->sheet_disc)
+        return DS_FAIL(err, DS_EINPUT,
+                       "option --sheet-radius: only with --sheet-shape disc (the square sheet has "
+                       "side 4)");
     if (p->drop_mesh[0])
         DS_TRY(check_readable("--drop-mesh", p->drop_mesh, err));
     if (p->sheet_mesh[0])

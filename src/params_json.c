@@ -18,6 +18,10 @@ void out_json_inputs(out_json *j, const ds_params *p, const char *key)
     out_json_str(j, "mesh", p->fine ? "fine" : "coarse");
     out_json_str(j, "drop_mesh", p->drop_mesh);
     out_json_str(j, "sheet_mesh", p->sheet_mesh);
+    out_json_str(j, "sheet_shape", p->sheet_disc ? "disc" : "square");
+    if (p->sheet_disc)
+        out_json_num(j, "sheet_radius", p->sheet_radius);
+    out_json_str(j, "model", params_model_name(p->model));
     out_json_num(j, "dt", p->dt);
     out_json_num(j, "t_end", p->t_end);
     out_json_num(j, "t_relax", p->t_relax);

@@ -11,9 +11,11 @@
 
 #include "vec3.h"
 
+#include "axisym_run.h"
 #include "checkpoint.h"
 #include "droplet.h"
 #include "freedrop_rate.h"
+#include "model.h"
 #include "output.h"
 #include "progress.h"
 #include "scene.h"
@@ -440,6 +442,10 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
 
 int protocol_run(const ds_params *p, ds_err *err)
 {
+    model_choice mc;
+    DS_TRY(model_choose(p, &mc, err));
+    if (mc.axisym)
+        return axisym_run(p, &mc, err);
     switch (p->protocol) {
     case PROTO_FREE_DROP:
         return run_droplet_scene(p, SUBSTRATE_NONE, err);
@@ -452,6 +458,10 @@ int protocol_run(const ds_params *p, ds_err *err)
 
 int protocol_bench(const ds_params *p, ds_err *err)
 {
+    model_choice mc;
+    DS_TRY(model_choose(p, &mc, err));
+    if (mc.axisym)
+        return axisym_bench(p, &mc, err);
     int substrate = p->protocol == PROTO_FREE_DROP ? SUBSTRATE_NONE
                     : p->protocol == PROTO_RIGID   ? SUBSTRATE_RIGID
                                                    : SUBSTRATE_SHEET;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "metrics.h"
+#include "model.h"
 #include "params_json.h"
 #include "provenance.h"
 
@@ -18,6 +19,11 @@ int scene_write_summary(const ds_params *p, const droplet_sim *s, const scene_su
     out_json j;
     out_json_begin(&j);
     out_json_str(&j, "protocol", params_protocol_name(p->protocol));
+    model_choice mc;
+    if (model_choose(p, &mc, NULL) == DS_OK && !mc.axisym) {
+        out_json_str(&j, "model", "3d");
+        out_json_str(&j, "model_reason", mc.reason);
+    }
     out_json_inputs(&j, p, "inputs");
     out_json_str(&j, "drop_mesh", p->drop_mesh);
     provenance_json(&j);

@@ -5,7 +5,7 @@ bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for f in tests/data/bad/*.msh; do
-  "$bin" run --protocol rigid --drop-mesh "$f" --quiet --out "$tmp/o" > /dev/null 2> "$tmp/err"
+  "$bin" run --model 3d --protocol rigid --drop-mesh "$f" --quiet --out "$tmp/o" > /dev/null 2> "$tmp/err"
   rc=$?
   n=$(wc -l < "$tmp/err")
   if [ $rc -eq 2 ] && [ "$n" -eq 1 ] && grep -q "$f" "$tmp/err"; then ok=PASS; else ok=FAIL; fi

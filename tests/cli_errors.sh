@@ -57,6 +57,20 @@ rejects negative_thickness run --protocol clamped --thickness -1
 rejects strain_one run --protocol isotropic --strain 1
 rejects theta_low run --protocol clamped --theta-eq 5
 rejects tension_zero run --protocol tension --tension 0
+# --model (issue 21): axisym only where the scene is axisymmetric and the
+# question an equilibrium it answers; the disc options
+rejects unknown_model run --protocol rigid --model 2d
+rejects model_axisym_uniaxial run --protocol uniaxial --strain 0.1 --model axisym
+rejects model_axisym_square_sheet run --protocol clamped --model axisym
+rejects model_axisym_square_isotropic run --protocol isotropic --strain 0.1 --model axisym
+rejects model_axisym_mesh_file run --protocol rigid --drop-mesh meshes/drop_coarse.msh --model axisym
+rejects model_axisym_sheet_mesh_file run --protocol clamped --sheet-shape disc --sheet-mesh meshes/sheet_g2i.msh --model axisym
+rejects model_axisym_dynamics run --protocol rigid --t-end 1 --model axisym
+rejects model_axisym_free_drop run --protocol free-drop --model axisym
+rejects model_axisym_resume_checkpoints run --protocol rigid --checkpoint-every 5 --model axisym
+rejects unknown_sheet_shape run --protocol clamped --sheet-shape hexagon
+rejects sheet_radius_without_disc run --protocol clamped --sheet-radius 3
+rejects sheet_radius_out_of_range run --protocol clamped --sheet-shape disc --sheet-radius 1
 rejects mode_high run --protocol free-drop --mode 11
 rejects amplitude_half run --protocol free-drop --amplitude 0.5
 rejects dt_negative run --protocol clamped --dt -1

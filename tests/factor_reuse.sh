@@ -55,7 +55,7 @@ run() { # out-name args...
   "$bin" run "$@" --mesh coarse --quiet --out "$tmp/$o" || echo "FAIL factor_reuse_$o: exit status $?"
 }
 stretch="--t-relax 0.02 --t-end 0.06"
-for scene in "rigid --protocol rigid --theta-eq 60 --t-end 0.1" \
+for scene in "rigid --model 3d --protocol rigid --theta-eq 60 --t-end 0.1" \
              "clamped --protocol clamped --thickness 0.02 --t-end 0.1" \
              "isotropic --protocol isotropic --thickness 0.02 --strain 0.05 $stretch" \
              "uniaxial_clamped --protocol uniaxial --lateral clamped --strain 0.15 $stretch" \
@@ -74,8 +74,8 @@ done
 # default --lu mixed a fresh solve costs ~6 and the coarse sheet scenes above
 # rightly factor every solve; the old test's rigid "more reuses than fresh"
 # claim moved here.)
-run rigid_double_fresh --protocol rigid --theta-eq 60 --t-end 0.1 --lu double --factor fresh
-run rigid_double --protocol rigid --theta-eq 60 --t-end 0.1 --lu double
+run rigid_double_fresh --model 3d --protocol rigid --theta-eq 60 --t-end 0.1 --lu double --factor fresh
+run rigid_double --model 3d --protocol rigid --theta-eq 60 --t-end 0.1 --lu double
 compare factor_reuse_rigid_double_reuses "$tmp/rigid_double_fresh/summary.json" \
   "$tmp/rigid_double/summary.json" reuses
 # the mixed path, and its fallback forced inside a run

@@ -10,7 +10,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # 120 blocks of 512 bytes: the first droplet frame (~53 kB) fits, the
 # second (~64 kB, with velocities) does not
-sh -c 'trap "" XFSZ; ulimit -f 120; exec "$@"' sh "$bin" run --protocol rigid --theta-eq 90 \
+sh -c 'trap "" XFSZ; ulimit -f 120; exec "$@"' sh "$bin" run --model 3d --protocol rigid --theta-eq 90 \
   --t-end 0.05 --quiet --out "$tmp/o" 2> "$tmp/err"
 rc=$?
 msg=$(head -n 1 "$tmp/err")
@@ -25,7 +25,7 @@ case "$st" in *'"I/O failure"') stok=1 ;; *) stok=0 ;; esac
 [ "$left" -eq 0 ] && [ $rec -eq 1 ] && [ $stok -eq 1 ] && ok=PASS || ok=FAIL
 echo "$ok io_failure_leaves_no_partial_file: $left temporary files, summary.json $st, failure recorded: $rec"
 : > "$tmp/file"
-"$bin" run --protocol rigid --t-end 0.01 --quiet --out "$tmp/file/sub" 2> "$tmp/err2"
+"$bin" run --model 3d --protocol rigid --t-end 0.01 --quiet --out "$tmp/file/sub" 2> "$tmp/err2"
 rc=$?
 [ $rc -eq 2 ] && [ "$(wc -l < "$tmp/err2")" -eq 1 ] && ok=PASS || ok=FAIL
 echo "$ok io_unusable_out_is_bad_input: exit $rc: $(head -n 1 "$tmp/err2")"

@@ -5,7 +5,7 @@
 bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$bin" run --protocol rigid --theta-eq 80 --scheme explicit --dt 0.005 --t-end 0.1 --quiet \
+"$bin" run --model 3d --protocol rigid --theta-eq 80 --scheme explicit --dt 0.005 --t-end 0.1 --quiet \
   --out "$tmp/o" 2> "$tmp/err"
 rc=$?
 lines=$(wc -l < "$tmp/err")

@@ -12,7 +12,7 @@ bin=${DROPSHEET:-./bin/dropsheet}
 tmp=$(mktemp -d)
 pid=
 trap '[ -n "$pid" ] && kill -9 $pid 2>/dev/null; rm -rf "$tmp"' EXIT
-args="run --protocol rigid --theta-eq 60 --mesh coarse --t-end 0.15 --threads 1 --quiet"
+args="run --model 3d --protocol rigid --theta-eq 60 --mesh coarse --t-end 0.15 --threads 1 --quiet"
 "$bin" $args --out "$tmp/run" || echo "FAIL resume_reference_run: exit status $?"
 mv "$tmp/run" "$tmp/ref"
 
@@ -55,7 +55,7 @@ echo "$ok resume_same_result_bitwise: resume exit $rc, summary.json: $nd lines d
 
 # the same for the lens with the ring transfer (--contact-transfer ring, the
 # tension default): the ring's place is restored from the droplet's line
-rargs="run --protocol tension --tension 2 --theta-eq 90 --mesh coarse --t-end 0.15 --threads 1 --quiet"
+rargs="run --model 3d --protocol tension --tension 2 --theta-eq 90 --mesh coarse --t-end 0.15 --threads 1 --quiet"
 "$bin" $rargs --out "$tmp/rref" || echo "FAIL resume_ring_reference_run: exit status $?"
 kill_mid_run "$tmp/rrun" $rargs
 krc=$rc
@@ -80,5 +80,5 @@ refuses other_version run --resume "$tmp/old"
 head -c 4000 "$tmp/run/checkpoint.bin" > "$tmp/old/checkpoint.bin"
 refuses damaged run --resume "$tmp/old"
 refuses missing run --resume "$tmp/none"
-refuses checkpoint_every_negative run --protocol rigid --checkpoint-every -1
+refuses checkpoint_every_negative run --model 3d --protocol rigid --checkpoint-every -1
 refuses resume_without_dir run --resume

@@ -13,7 +13,7 @@ num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 for th in 60 90 120; do
   out="$tmp/r$th"
   start=$(date +%s)
-  "$bin" run --protocol rigid --theta-eq $th --mesh $mesh --t-end 4 --quiet --out "$out"
+  "$bin" run --model 3d --protocol rigid --theta-eq $th --mesh $mesh --t-end 4 --quiet --out "$out"
   rc=$?
   wall=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then echo "FAIL rigid_cap_$th: exit status $rc"; continue; fi

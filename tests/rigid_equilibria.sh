@@ -23,7 +23,7 @@ num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 for th in $angles; do
   out="$tmp/r$th"
   start=$(date +%s)
-  "$bin" run --protocol rigid --theta-eq $th --mesh ${RIGID_MESH:-coarse} --quiet --out "$out"
+  "$bin" run --model 3d --protocol rigid --theta-eq $th --mesh ${RIGID_MESH:-coarse} --quiet --out "$out"
   rc=$?
   wall=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then echo "FAIL rigid_equilibrium_$th: exit status $rc"; continue; fi

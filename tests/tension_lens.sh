@@ -37,7 +37,7 @@ num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 lens() { # name mesh tol dtol [args] -> prints checks, writes $tmp/err_<name>
   name=$1; mesh=$2; tol=$3; dtol=$4; shift 4
   start=$(date +%s)
-  "$bin" run --protocol tension --tension 2 --theta-eq 90 --mesh $mesh "$@" --t-end 2 --quiet --out "$tmp/$name"
+  "$bin" run --model 3d --protocol tension --tension 2 --theta-eq 90 --mesh $mesh "$@" --t-end 2 --quiet --out "$tmp/$name"
   rc=$?
   wall=$(( $(date +%s) - start ))
   if [ $rc -ne 0 ]; then echo "FAIL tension_lens_$name: exit status $rc"; return; fi

@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 num() { sed -n "s/.*\"$1\": *\([-0-9.eE+]*\).*/\1/p" "$2" | head -1; }
 errs=""
 for g in g2 g3 g4; do
-  "$bin" run --protocol tension --tension 2 --theta-eq 90 --drop-mesh meshes/drop_$drop.msh \
+  "$bin" run --model 3d --protocol tension --tension 2 --theta-eq 90 --drop-mesh meshes/drop_$drop.msh \
     --sheet-mesh meshes/sheet_$g.msh --t-end 2 --quiet --out "$tmp/$g"
   rc=$?
   if [ $rc -ne 0 ]; then echo "FAIL lens_graded_order_$drop: $g exit status $rc"; exit 0; fi
