@@ -12,7 +12,7 @@
  * gradient of the Lagrangian.
  *
  * Unknowns (docs/axisym.md, "Unknowns"): the liquid-gas meridian in polar
- * form about a point (0, z0) of the axis, rho(alpha), alpha = alpha_c sqrt(v),
+ * form about the droplet's centroid (0, z0) on the axis, rho(alpha), alpha = alpha_c sqrt(v),
  * rho a polynomial in v (even in alpha: smooth at the axis); the sheet in
  * two segments meeting at the contact line (a node of both), under the
  * droplet r = u P(v), z = Q(v) (v = u^2: odd and even at the axis) and
@@ -107,6 +107,9 @@ void ax_sheet_point(const ax_model *M, int outside, double s, double *r, double 
 /* ---- integrands (axisym_geometry.c, axisym_sheet.c) ---- */
 double complex ax_cap_area(const double complex *y, double v, const double *par);
 double complex ax_cap_volume(const double complex *y, double v, const double *par);
+double complex ax_cap_moment(const double complex *y, double v, const double *par);
+double complex ax_graph_in_moment(const double complex *y, double v, const double *par);
+double complex ax_sk_in_moment(const double complex *y, double v, const double *par);
 double complex ax_graph_in_area(const double complex *y, double v, const double *par);
 double complex ax_graph_in_volume(const double complex *y, double v, const double *par);
 double complex ax_graph_out_area(const double complex *y, double t, const double *par);

@@ -45,6 +45,16 @@ double complex ax_cap_volume(const double complex *y, double v, const double *pa
     return -M_PI * c.r * c.r * c.za * c.J;
 }
 
+/* The cap's part of int (z - z0) dV = -int pi r^2 (z - z0) dz (the centroid
+ * gauge, axisym_static.c): locals as ax_cap_volume. */
+double complex ax_cap_moment(const double complex *y, double v, const double *par)
+{
+    (void)par;
+    cap_local c = cap_geometry(y, v);
+    double complex al = y[2] * sqrt(v);
+    return -M_PI * c.r * c.r * c.rho * ccos(al) * c.za * c.J;
+}
+
 /* Tension sheet under the droplet, Monge form r = a u, z = Q(v): locals
  * Q_v, a.  r dr = a^2 dv/2, dz/dr = 2 u Q_v / a, dz = Q_v dv. */
 double complex ax_graph_in_area(const double complex *y, double v, const double *par)
@@ -61,6 +71,14 @@ double complex ax_graph_in_volume(const double complex *y, double v, const doubl
     (void)par;
     double complex a = y[1];
     return M_PI * a * a * v * y[0];
+}
+
+/* The base's part of int (z - z0) dV: locals Q_v, a, Q, z0. */
+double complex ax_graph_in_moment(const double complex *y, double v, const double *par)
+{
+    (void)par;
+    double complex a = y[1];
+    return M_PI * a * a * v * y[0] * (y[2] - y[3]);
 }
 
 /* Outside: r = a + (R - a) t, z = Z(t); locals Z_t, a; par[0] = R. */

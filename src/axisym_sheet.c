@@ -74,6 +74,13 @@ double complex ax_sk_in_volume(const double complex *y, double v, const double *
     return M_PI * v * y[0] * y[0] * y[3];
 }
 
+/* The base's part of int (z - z0) dV: locals P, Q_v, Q, z0. */
+double complex ax_sk_in_moment(const double complex *y, double v, const double *par)
+{
+    (void)par;
+    return M_PI * v * y[0] * y[0] * y[1] * (y[2] - y[3]);
+}
+
 /* Outside: rho = rho_c + (R - rho_c) t; locals r, r_t, r_tt, z_t, z_tt, rho_c. */
 double complex ax_sk_out_energy(const double complex *y, double t, const double *par)
 {

@@ -102,12 +102,29 @@ static void contact_line(ax_model *M, const ax_ref *r_line, const ax_ref *z_line
     t->par[0] = z_line ? 1.0 : 0.0;
 }
 
-/* The cap's centre halfway between the droplet's top and bottom on the
- * axis: z0 = (z0 + rho(0) + z_bottom)/2, a point inside any convex droplet. */
-static void centre_gauge(ax_model *M, const ax_ref *z_bottom)
+/* The cap's centre (0, z0) at the droplet's centroid, int (z - z0) dV = 0:
+ * inside any convex droplet, and an integral, which the energy controls
+ * (a gauge on the value at the axis, the top's node, was not: at some
+ * degrees Newton found a discrete stationary state with a needle on the
+ * axis between the node and the first Gauss point).  base: the sheet's
+ * Q (tension) or P, Q (Skalak) offsets, or -1 for the plane (no part). */
+static void centroid_gauge(ax_model *M)
 {
-    linear_constraint(M, "centre gauge", ax_ref_scalar(M->o_z0), ax_ref_end(&M->cap, M->o_rho, 0, 0),
-                      z_bottom, 0.0);
+    ax_functional *F = new_constraint(M, "centroid gauge");
+    const ax_basis *b = &M->cap, *bi = &M->in;
+    ax_ref r[3] = {ax_ref_field(b, M->o_rho, 0), ax_ref_field(b, M->o_rho, 1),
+                   ax_ref_scalar(M->o_ac)};
+    refs(ax_add_integral(F, b, ax_cap_moment, 1.0), 3, r);
+    ax_ref z0 = ax_ref_scalar(M->o_z0);
+    if (M->sc.kind == AX_TENSION) {
+        ax_ref q[4] = {ax_ref_field(bi, M->o_in1, 1), ax_ref_scalar(M->o_a),
+                       ax_ref_field(bi, M->o_in1, 0), z0};
+        refs(ax_add_integral(F, bi, ax_graph_in_moment, 1.0), 4, q);
+    } else if (M->sc.kind == AX_SKALAK) {
+        ax_ref q[4] = {ax_ref_field(bi, M->o_in1, 0), ax_ref_field(bi, M->o_in2, 1),
+                       ax_ref_field(bi, M->o_in2, 0), z0};
+        refs(ax_add_integral(F, bi, ax_sk_in_moment, 1.0), 4, q);
+    }
 }
 
 static void rigid_scene(ax_model *M)
@@ -116,7 +133,7 @@ static void rigid_scene(ax_model *M)
     M->wet = ax_add_point(&M->energy, ax_pt_disc_area, -cos(M->sc.theta_eq));
     refs(M->wet, 2, r);
     contact_line(M, NULL, NULL);
-    centre_gauge(M, NULL);
+    centroid_gauge(M);
 }
 
 static void tension_scene(ax_model *M)
@@ -133,13 +150,13 @@ static void tension_scene(ax_model *M)
     ax_term *t = ax_add_integral(&M->energy, bo, ax_graph_out_area, sc->tension);
     refs(t, 2, ro);
     t->par[0] = sc->R;
-    ax_ref q1 = ax_ref_end(bi, M->o_in1, 1, 0), q0 = ax_ref_end(bi, M->o_in1, 0, 0);
+    ax_ref q1 = ax_ref_end(bi, M->o_in1, 1, 0);
     contact_line(M, &a, &q1);
     linear_constraint(M, "sheet continuity z", q1, ax_ref_end(bo, M->o_out1, 0, 0), NULL, 0.0);
     ax_ref z_rim = ax_ref_end(bo, M->o_out1, 1, 0);
     linear_constraint(M, "rim z", z_rim, z_rim, NULL, 0.0); /* 1 - 1 = 0: replaced below */
     M->cons[M->m - 1].term[0].par[1] = 0.0;
-    centre_gauge(M, &q0);
+    centroid_gauge(M);
 }
 
 static void skalak_scene(ax_model *M)
@@ -164,7 +181,6 @@ static void skalak_scene(ax_model *M)
     }
     M->wet = t[1];
     ax_ref p1 = ax_ref_end(bi, M->o_in1, 1, 0), q1 = ax_ref_end(bi, M->o_in2, 1, 0);
-    ax_ref q0 = ax_ref_end(bi, M->o_in2, 0, 0);
     contact_line(M, &p1, &q1);
     linear_constraint(M, "sheet continuity r", p1, ax_ref_end(bo, M->o_out1, 0, 0), NULL, 0.0);
     linear_constraint(M, "sheet continuity z", q1, ax_ref_end(bo, M->o_out2, 0, 0), NULL, 0.0);
@@ -174,7 +190,7 @@ static void skalak_scene(ax_model *M)
     M->rim->par[1] = 0.0;
     linear_constraint(M, "rim z", z_rim, z_rim, NULL, 0.0);
     M->cons[M->m - 1].term[0].par[1] = 0.0;
-    centre_gauge(M, &q0);
+    centroid_gauge(M);
     if (sc->kb > 0.0) {
         ax_ref r[5] = {p1, ax_ref_end(bi, M->o_in1, 1, 1), ax_ref_end(bi, M->o_in2, 1, 1),
                        ax_ref_end(bo, M->o_out1, 0, 1), ax_ref_end(bo, M->o_out2, 0, 1)};
@@ -188,7 +204,7 @@ static void skalak_scene(ax_model *M)
 static void initial_state(ax_model *M, double strain)
 {
     const ax_scene *sc = &M->sc;
-    double z0 = 0.5, ac = atan2(1.0, -z0);
+    double z0 = 0.375, ac = atan2(1.0, -z0); /* the hemisphere's centroid */
     memset(M->x, 0, sizeof(double) * M->n);
     M->x[M->o_z0] = z0;
     M->x[M->o_ac] = ac;
