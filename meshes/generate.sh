@@ -57,3 +57,13 @@ graded sheet_graded.geo 0.1 sheet_r1f.msh 0.05 1
 graded sheet_graded.geo 0.05 sheet_r2f.msh 0.05 1
 graded sheet_graded.geo 0.025 sheet_r3f.msh 0.05 1
 graded sheet_graded.geo 0.0125 sheet_r4f.msh 0.05 1
+# disc sheets for --sheet-shape disc (3D model; issue 21): sheet_disc.geo
+# with the grading of g2i, one file per radius, meshes/sheet_disc_R<R>.msh
+disc() {
+  tmp="$2.tmp.msh"
+  gmsh sheet_disc.geo -save -setnumber R "$1" -setnumber hcl 0.05 -setnumber lci 0.1 \
+    -format msh22 -o "$tmp" -v 2 >/dev/null
+  mv "$tmp" "$2"
+  echo "generate.sh: $2"
+}
+disc 2 sheet_disc_R2.msh
