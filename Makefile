@@ -9,6 +9,7 @@
 #   make fuzz       libFuzzer on the mesh reader and the option parser (FUZZ_TIME=60 s each)
 #   make meshes     regenerate meshes/*.msh from meshes/*.geo with gmsh
 #   make clamped-table / isotropic-study / uniaxial-study / speed-accuracy / study-figures
+#   make axisym-study  the axisymmetric model against exact answers and the 3D disc
 #   make fig1 ... fig9, figures, figures-paper   the paper's figures (mk/figures.mk)
 #                                                   studies and figures -> results/
 #   make PORTABLE=1 a build without -march=native (build-portable/)
@@ -53,7 +54,7 @@ HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 
 .PHONY: FORCE
 .PHONY: all run test asan bench validate meshes study-figures deps deps-bench clean \
-        clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study \
+        clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study axisym-study \
         convergence lens-band
 .DELETE_ON_ERROR:
 
@@ -142,6 +143,10 @@ clamped-table: deps
 isotropic-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/isotropic_study.sh
+
+axisym-study: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	@sh scripts/axisym_study.sh
 
 coupling-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet

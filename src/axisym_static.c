@@ -411,7 +411,6 @@ static int bordered_solve(int n, int m, const double *H, const double *J, const 
 static int newton(ax_model *M, ds_err *err)
 {
     const int n = M->n, m = M->m, N = n + m;
-    double w0 = omp_get_wtime();
     double *H = malloc(sizeof(double) * n * n), *K = malloc(sizeof(double) * N * N);
     double *gl = malloc(sizeof(double) * n), *J = malloc(sizeof(double) * m * n);
     double *rhs = malloc(sizeof(double) * N), *xt = malloc(sizeof(double) * n);
@@ -481,7 +480,6 @@ static int newton(ax_model *M, ds_err *err)
                      "constraints %.3g after %d iterations", M->residual, fscale,
                      M->cons_residual, M->iterations);
 done:
-    M->wall_s = omp_get_wtime() - w0;
     free(H);
     free(K);
     free(gl);
@@ -587,13 +585,12 @@ static void set_homotopy(ax_model *M, double s)
  * Newton's basin: 150 deg on the plane, the lens), continuation from s = 0
  * (set_homotopy) to 1, each stage solved from the last, the stage halved
  * where Newton fails. */
-int ax_solve(ax_model *M, ds_err *err)
+static int solve_from_hemisphere(ax_model *M, int *iterations, ds_err *err)
 {
-    double w0 = omp_get_wtime();
     /* the lens and the sheet's response are far from the hemisphere on a
      * flat sheet: straight to the continuation */
     int rc = M->sc.kind == AX_TENSION ? DS_ENUMERIC : newton(M, err);
-    int its = M->iterations;
+    int its = M->sc.kind == AX_TENSION ? 0 : M->iterations;
     if (rc == DS_ENUMERIC) {
         double *x0 = malloc(sizeof(double) * M->n), l0[AX_CMAX];
         if (!x0)
@@ -623,6 +620,80 @@ int ax_solve(ax_model *M, ds_err *err)
         }
         set_homotopy(M, 1.0);
         free(x0);
+    }
+    *iterations = its;
+    return rc;
+}
+
+/* ---- the coarse start ---- */
+
+/* The field vc on the coarse basis bc, at the nodes of b. */
+static void prolong_field(const ax_basis *bc, const double *vc, const ax_basis *b, double *v)
+{
+    for (int j = 0; j < b->n; j++)
+        ax_basis_eval(bc, vc, b->node[j], &v[j], NULL, NULL);
+}
+
+/* The state of C (same scene, lower degrees) as M's initial state: every
+ * segment's interpolant at M's nodes, the scalars and multipliers as they
+ * are (the parametrisations are the same). */
+static void prolong(const ax_model *C, ax_model *M)
+{
+    prolong_field(&C->cap, C->x + C->o_rho, &M->cap, M->x + M->o_rho);
+    M->x[M->o_ac] = C->x[C->o_ac];
+    M->x[M->o_z0] = C->x[C->o_z0];
+    if (M->o_a >= 0)
+        M->x[M->o_a] = C->x[C->o_a];
+    const int ci[4] = {C->o_in1, C->o_in2, C->o_out1, C->o_out2};
+    const int mi[4] = {M->o_in1, M->o_in2, M->o_out1, M->o_out2};
+    for (int k = 0; k < 4; k++)
+        if (mi[k] >= 0)
+            prolong_field(k < 2 ? &C->in : &C->out, C->x + ci[k], k < 2 ? &M->in : &M->out,
+                          M->x + mi[k]);
+    memcpy(M->lambda, C->lambda, sizeof(double) * AX_CMAX);
+}
+
+/* Below this cap degree the solve starts from the hemisphere. */
+#define AX_COARSE_MIN 6
+
+/* The equilibrium at half the degrees first (recursively, while the cap's
+ * degree is at least 2 AX_COARSE_MIN), its state interpolated as the start
+ * of Newton here: the far, nonlinear part of the way (LM, continuation) is
+ * taken where an iteration is cheap, and the full degree needs two or three
+ * quadratic steps (clamped disc, d = 0.02, 90 deg, one thread: 15
+ * iterations, 0.117 s from the hemisphere; 18 iterations over three
+ * levels, 2 of them at the full degree, 0.08 s).  If that fails, the solve
+ * starts over from the hemisphere.  iterations counts every level's. */
+int ax_solve(ax_model *M, ds_err *err)
+{
+    double w0 = omp_get_wtime();
+    int rc = DS_ENUMERIC, its = 0;
+    if (M->sc.n_cap >= 2 * AX_COARSE_MIN) {
+        ax_scene cs = M->sc;
+        cs.n_cap /= 2;
+        cs.n_in /= 2;
+        cs.n_out /= 2;
+        ax_model C;
+        rc = ax_model_init(&C, &cs, err);
+        if (rc == DS_OK) {
+            rc = ax_solve(&C, err);
+            its = C.iterations;
+            if (rc == DS_OK) {
+                prolong(&C, M);
+                rc = newton(M, err);
+                its += M->iterations;
+            }
+            ax_model_free(&C);
+        }
+        if (rc != DS_OK) {
+            memset(M->lambda, 0, sizeof(double) * AX_CMAX);
+            initial_state(M, M->sc.strain);
+        }
+    }
+    if (rc != DS_OK) {
+        int its2 = 0;
+        rc = solve_from_hemisphere(M, &its2, err);
+        its += its2;
     }
     if (rc == DS_OK)
         memset(err, 0, sizeof *err); /* a failed first attempt is not the answer's */
