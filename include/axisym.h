@@ -22,7 +22,8 @@
  * Files: axisym_basis.c (interpolation), axisym_functional.c (derivatives),
  * axisym_geometry.c (liquid-gas and tension-sheet integrands, contact
  * conditions), axisym_sheet.c (Skalak and bending integrands, stress),
- * axisym_static.c (the scenes' unknowns and Newton), axisym_metrics.c
+ * axisym_static.c (the scenes' unknowns, continuation, coarse start),
+ * axisym_newton.c (Newton on the bordered system), axisym_metrics.c
  * (SPEC section 6 measurements), axisym_run.c (the command line's model
  * choice and outputs).
  */
@@ -92,6 +93,10 @@ void ax_model_free(ax_model *M);
 #define AX_TOL 1e-10
 #define AX_MAXIT 200
 int ax_solve(ax_model *M, ds_err *err);
+
+/* One Newton solve (axisym_newton.c) from the current state and scene
+ * factors, to the tolerance above; ax_solve's building block. */
+int ax_newton(ax_model *M, ds_err *err);
 
 /* Total free energy of the state x. */
 double ax_energy(const ax_model *M);
