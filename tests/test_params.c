@@ -217,8 +217,33 @@ static void errors_carry_their_location(void)
           "errors_carry_their_location", "\"%s\"", err.msg);
 }
 
+/* --model, --sheet-shape, --sheet-radius (issue 21): defaults auto and the
+ * square; a disc gets its radius's mesh for the 3D model. */
+static void model_and_disc_parse(void)
+{
+    ds_params p;
+    ds_err err;
+    int rc = parse_line("run --protocol clamped", &p, &err);
+    check(rc == DS_OK && p.model == MODEL_AUTO && !p.sheet_disc && p.sheet_radius == 2.0 &&
+              !p.t_end_given,
+          "model_defaults", "rc %d model %s disc %d R %g", rc, params_model_name(p.model),
+          p.sheet_disc, p.sheet_radius);
+    rc = parse_line("run --protocol isotropic --model axisym --sheet-shape disc --sheet-radius 3 "
+                    "--t-end 2", &p, &err);
+    check(rc == DS_OK && p.model == MODEL_AXISYM && p.sheet_disc && p.sheet_radius == 3.0 &&
+              p.t_end_given && strcmp(p.sheet_mesh, "meshes/sheet_disc_R3.msh") == 0,
+          "model_disc_line_parses", "rc %d model %s R %g mesh %s", rc,
+          params_model_name(p.model), p.sheet_radius, p.sheet_mesh);
+    rc = parse_line("run --protocol rigid --model 3d", &p, &err);
+    check(rc == DS_OK && p.model == MODEL_3D, "model_3d_parses", "rc %d model %s", rc,
+          params_model_name(p.model));
+    rejects("model_unknown", "run --protocol rigid --model 2d", "--model");
+    rejects("sheet_radius_needs_disc", "run --protocol clamped --sheet-radius 3", "--sheet-radius");
+}
+
 int main(int argc, char **argv)
 {
+    model_and_disc_parse();
     bad_values_are_rejected();
     errors_carry_their_location();
     good_lines_parse(argc > 0 ? argv[0] : "");
