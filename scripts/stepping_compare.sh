@@ -8,7 +8,7 @@
 # coarse clamped default only.
 #   make stepping-compare BASE=/path/to/old/bin/dropsheet
 set -u
-NEW_ARGS=${NEW_ARGS:-}  # e.g. --model 3d once auto chooses the axisymmetric model
+NEW_ARGS=${NEW_ARGS:---model 3d}  # the 3D model, which auto would replace on rigid and tension
 bin=${DROPSHEET:-./bin/dropsheet}
 base=${BASE:?BASE=path of the fixed-step reference binary}
 out=results/stepping

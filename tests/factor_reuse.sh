@@ -55,7 +55,7 @@ run() { # out-name args...
   "$bin" run "$@" --mesh coarse --quiet --out "$tmp/$o" || echo "FAIL factor_reuse_$o: exit status $?"
 }
 stretch="--t-relax 0.02 --t-end 0.06"
-for scene in "rigid --protocol rigid --theta-eq 60 --t-end 0.1" \
+for scene in "rigid --model 3d --protocol rigid --theta-eq 60 --t-end 0.1" \
              "clamped --protocol clamped --thickness 0.02 --t-end 0.1" \
              "isotropic --protocol isotropic --thickness 0.02 --strain 0.05 $stretch" \
              "uniaxial_clamped --protocol uniaxial --lateral clamped --strain 0.15 $stretch" \
@@ -76,8 +76,8 @@ done
 # claim moved here.)  At the fixed step of the old default (0.0045): the
 # adaptive step covers t = 0.1 in 6 steps whose matrices change too much for
 # reuse to pay, which the cost model rightly sees.
-run rigid_double_fresh --protocol rigid --theta-eq 60 --t-end 0.1 --dt 0.0045 --lu double --factor fresh
-run rigid_double --protocol rigid --theta-eq 60 --t-end 0.1 --dt 0.0045 --lu double
+run rigid_double_fresh --model 3d --protocol rigid --theta-eq 60 --t-end 0.1 --dt 0.0045 --lu double --factor fresh
+run rigid_double --model 3d --protocol rigid --theta-eq 60 --t-end 0.1 --dt 0.0045 --lu double
 compare factor_reuse_rigid_double_reuses "$tmp/rigid_double_fresh/summary.json" \
   "$tmp/rigid_double/summary.json" reuses
 # the mixed path, and its fallback forced inside a run
