@@ -55,7 +55,7 @@ HDRS      := $(wildcard include/*.h kernels/*.h tests/*.h)
 .PHONY: FORCE
 .PHONY: all run test asan bench validate meshes study-figures deps deps-bench clean \
         clamped-table speed-accuracy rigid-study isotropic-study uniaxial-study coupling-study axisym-study \
-        convergence lens-band
+        convergence lens-band stepping-compare
 .DELETE_ON_ERROR:
 
 BIN      ?= bin/dropsheet
@@ -111,7 +111,7 @@ deps:
 deps-bench:
 	@sh scripts/install-deps.sh bench
 
-# The default scene of DEVELOPERS.md: clamped sheet, theta_eq = 90, d = 0.02, coarse.
+# The default scene (README.md): clamped sheet, theta_eq = 90, d = 0.02, coarse.
 RUN_ARGS ?= --protocol clamped --theta-eq 90 --thickness 0.02 --mesh coarse --out results/run
 run: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
@@ -166,6 +166,11 @@ convergence: deps
 lens-band: deps
 	@$(MAKE) --no-print-directory bin/dropsheet
 	@sh scripts/lens_band.sh
+
+# the adaptive step against the fixed-step code: BASE=path of a build of the old code
+stepping-compare: deps
+	@$(MAKE) --no-print-directory bin/dropsheet
+	BASE=$(BASE) sh scripts/stepping_compare.sh
 
 rigid-study: deps
 	@$(MAKE) --no-print-directory bin/dropsheet

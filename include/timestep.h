@@ -79,7 +79,7 @@ typedef struct dt_control {
 } dt_control;
 
 /* The step after the accepted step st (mode DT_CONTROL_*); dt_auto: the
- * automatic fixed step (the first step; a quarter of it is the floor); cap:
+ * automatic fixed step (the first step and, for end, the floor; a quarter of it for trajectory); cap:
  * the largest step allowed now. */
 void dt_control_accepted(dt_control *c, int mode, const dt_step *st, double dt_auto, double tol,
                          double cap);

@@ -76,5 +76,11 @@ void dt_control_accepted(dt_control *c, int mode, const dt_step *st, double dt_a
         c->remeshed_prev = st->remeshed;
         c->res_prev = st->residual;
     }
-    c->dt = fmin(fmax(next, 0.25 * dt_auto), cap);
+    /* the floor: the automatic fixed step of the code before the adaptive
+     * step (a quarter of it for the trajectory): at rigid 150 deg, where the
+     * mesh is redistributed in every step, halving below it put the step at
+     * dt_auto / 4 by t = 0.1, where the mesh's cycle of redistributions no
+     * longer averages out of the speed window */
+    double lo = mode == DT_CONTROL_TRAJECTORY ? 0.25 * dt_auto : dt_auto;
+    c->dt = fmin(fmax(next, lo), cap);
 }
