@@ -37,11 +37,11 @@ done
 [ "$same" -eq 5 ] && ok=PASS || ok=FAIL
 echo "$ok sheet_failure_files_same_state: $same of 5 files (drop and sheet VTU, series, stress profile, footprint) byte-identical to a run ending after step $st${differ:+; differ:$differ}"
 # summary: every line but the inputs' t_end, status/error and wall time
-strip() { grep -v '"t_end"\|"out_dir"\|"status"\|"error"\|"wall_s"\|"time_per_step_s"\|"factorisations_fresh"\|"solves_reusing_factors"\|"gmres_\|"mixed_\|"rcond"\|"sheet_newton_iterations"\|"sheet_factorizations"\|"sheet_quasi_newton_steps"' "$1"; }
+strip() { grep -v '"t_end"\|"out_dir"\|"status"\|"error"\|"wall_s"\|"time_per_step_s"\|"factorisations_fresh"\|"solves_reusing_factors"\|"gmres_\|"mixed_\|"rcond"\|"dt_retries"\|"sheet_newton_iterations"\|"sheet_factorizations"\|"sheet_quasi_newton_steps"' "$1"; }
 # (solver counters count the failed step's solve too, and rcond is the
 # estimate of the last factored matrix, the failed step's: diagnostics of
 # the solver, not of the state)
 strip "$tmp/fail/summary.json" > "$tmp/a"; strip "$tmp/good/summary.json" > "$tmp/b"
 nd=$(diff "$tmp/a" "$tmp/b" | grep -c '^<')
 [ "$nd" -eq 0 ] && ok=PASS || ok=FAIL
-echo "$ok sheet_failure_summary_same_state: $nd summary fields differ (of $(wc -l < "$tmp/a") lines; t_end, out_dir, status, error, wall time, solver counters and rcond excluded)$( [ "$nd" -gt 0 ] && diff "$tmp/a" "$tmp/b" | grep '^<' | head -3 | tr '\n' ' ')"
+echo "$ok sheet_failure_summary_same_state: $nd summary fields differ (of $(wc -l < "$tmp/a") lines; t_end, out_dir, status, error, wall time, solver counters, rcond and the failed step's retries (dt_retries) excluded)$( [ "$nd" -gt 0 ] && diff "$tmp/a" "$tmp/b" | grep '^<' | head -3 | tr '\n' ' ')"

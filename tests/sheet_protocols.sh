@@ -61,9 +61,10 @@ awk -v hl1=$hl_thin -v hl2=$hl_thick -v hu1=$hu_thin -v hu2=$hu_thick -v h1=$h_t
 # 8, the load ramp): the slack sheet answers the droplet's first load at
 # once; applied in one step it lifted the contact line past the cap's first
 # row of vertices and the run stopped with exit 3 at its second step.  Four
-# steps (~20 s) must run and keep the droplet's triangles sound.
+# steps (~20 s) must run and keep the droplet's triangles sound: at the old
+# automatic step 0.002 (the adaptive step covers t = 0.008 in two).
 "$bin" run --protocol uniaxial --lateral free --thickness 0.02 --theta-eq 90 --strain 0.15 \
-  --mesh fine --sheet-mesh meshes/sheet_fine.msh --t-end 0.008 --quiet --out "$tmp/fine_free" 2> "$tmp/fine_free.err"
+  --mesh fine --sheet-mesh meshes/sheet_fine.msh --t-end 0.008 --dt 0.002 --quiet --out "$tmp/fine_free" 2> "$tmp/fine_free.err"
 rc=$?
 ma=$(num min_angle_deg "$tmp/fine_free/summary.json" 2>/dev/null)
 st=$(num steps "$tmp/fine_free/summary.json" 2>/dev/null)
