@@ -40,6 +40,7 @@ typedef struct run_loop {
     double t_window, t_residual; /* first time each equilibrium test held (-1: not yet) */
     int certified;          /* the run stopped with both tests held */
     double res_ref, t_res_ref; /* the residual's last 10 % fall and when */
+    double res_finish;      /* the residual when the finish began */
 } run_loop;
 
 /* main(): `run --resume DIR [options]` becomes the checkpoint's command line

@@ -426,6 +426,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
         lp.next_frame = frame_dt;
         lp.t_window = lp.t_residual = -1;
         lp.res_ref = INFINITY;
+        lp.res_finish = 0;
         rc = write_frames(&s, p->out_dir, lp.frame++, err);
     }
     if (rc != DS_OK) {
@@ -516,8 +517,7 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
              * residual is not certified.  The semi-implicit term's share of
              * the residual at rest scales with dt (EQ_RESIDUAL above), so
              * from here the step is capped and the cap halved at every such
-             * step, down to the automatic fixed step; it is lifted again
-             * only if the state starts to move (residual 10x the test's) */
+             * step, down to the automatic fixed step */
             /* a residual that has not fallen by 10 % over EQ_FINISH has
              * stalled at the floor of this step: the finish too */
             if (!(s.eqr.residual >= 0.9 * lp.res_ref)) {
@@ -525,10 +525,16 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
                 lp.t_res_ref = s.t;
             }
             int stalled = s.t - lp.t_res_ref > EQ_FINISH && !res;
-            if (adaptive && ((win && !res) || stalled))
+            if (adaptive && ((win && !res) || stalled)) {
+                if (!(lp.dtc.finish > 0))
+                    lp.res_finish = s.eqr.residual;
                 lp.dtc.finish = fmax(0.5 * (lp.dtc.finish > 0 ? lp.dtc.finish : dt),
                                      droplet_sim_auto_dt(&s));
-            if (s.eqr.residual > 10 * EQ_RESIDUAL)
+            }
+            /* lifted when the residual has halved since it began (the flow
+             * is descending again: the clamped default at t ~ 0.9, after its
+             * slow passage) or grown tenfold past the test's (moving again) */
+            if (s.eqr.residual > 10 * EQ_RESIDUAL || s.eqr.residual < 0.5 * lp.res_finish)
                 lp.dtc.finish = 0;
             if (lp.dtc.finish > 0)
                 lp.dtc.dt = fmin(lp.dtc.dt, lp.dtc.finish);
