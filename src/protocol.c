@@ -533,8 +533,9 @@ static int run_droplet_scene(const ds_params *p, int substrate, ds_err *err)
             }
             /* lifted when the residual has halved since it began (the flow
              * is descending again: the clamped default at t ~ 0.9, after its
-             * slow passage) or grown tenfold past the test's (moving again) */
-            if (s.eqr.residual > 10 * EQ_RESIDUAL || s.eqr.residual < 0.5 * lp.res_finish)
+             * slow passage) or doubled (moving again) */
+            if (lp.dtc.finish > 0 &&
+                (s.eqr.residual > 2 * lp.res_finish || s.eqr.residual < 0.5 * lp.res_finish))
                 lp.dtc.finish = 0;
             if (lp.dtc.finish > 0)
                 lp.dtc.dt = fmin(lp.dtc.dt, lp.dtc.finish);
