@@ -132,7 +132,10 @@ void scene_print_metrics(const ds_params *p, const scene_summary *sum, FILE *fp)
                 sum->theta_l_deg, sum->theta_u_deg, sum->theta_macro_deg, sum->theta_micro_deg);
         fprintf(fp, "  aspect ratio %.5f  dtheta_rel %.5f  focal length %.5g\n", sum->aspect_ratio,
                 sum->dtheta_rel, sum->focal_length);
-        fprintf(fp, "  contact-angle relaxation rate %.4g per tau0\n", sum->relax_rate);
+        if (p->dt > 0 || p->dt_control == DT_CONTROL_TRAJECTORY)
+            fprintf(fp, "  contact-angle relaxation rate %.4g per tau0\n", sum->relax_rate);
+        else
+            fprintf(fp, "  contact-angle relaxation rate: not followed (--dt-control trajectory)\n");
         if (isfinite(sum->hoop_min))
             fprintf(fp, "  sheet next to the line: hoop stress min %.4g, mesh-scale ripples %.3g "
                         "(%.1f %% of the height span)%s\n",
