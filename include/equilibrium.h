@@ -10,8 +10,8 @@
  * the unbalance, per unit area on the cap (a stress, in gamma/R0) and per
  * unit length on the line (a force per length, in gamma):
  *
- *   f_i = n_i . (F_i - p grad_i V) / A_i,      i on the cap,
- *   g_k = nu_k . (F_k - p grad_k V) / l_k,     k on the contact line,
+ *   f_i = n_i . (F_i + p grad_i V) / A_i,      i on the cap,
+ *   g_k = nu_k . (F_k + p grad_k V) / l_k,     k on the contact line,
  *
  * with p the least-squares pressure of the cap (min sum A_i f_i^2).  The
  * residual is the larger of the cap's rms relative to p (a relative error

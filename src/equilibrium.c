@@ -14,7 +14,8 @@ void equilibrium_residual(const mesh *m, const double *x, const double *F, const
     double *nrm = work, *A = work + 3 * (size_t)m->nv;
     mesh_vertex_normals(m, x, nrm);
     mesh_vertex_areas(m, x, A);
-    /* p minimises sum_i A_i f_i^2 = sum_i (n.F - p n.gV)^2 / A_i */
+    /* p minimises sum_i A_i f_i^2 = sum_i (n.F + p n.gV)^2 / A_i: the
+     * pressure pushes out along grad V, the capillary force pulls in */
     double num = 0, den = 0;
     for (int i = 0; i < m->nv; i++)
         if (m->vclass[i] == VTX_CAP) {
@@ -22,11 +23,11 @@ void equilibrium_residual(const mesh *m, const double *x, const double *F, const
             num += fn * gn / A[i];
             den += gn * gn / A[i];
         }
-    double p = den > 0 ? num / den : 0;
+    double p = den > 0 ? -num / den : 0;
     double sa = 0, area = 0, fmx = 0;
     for (int i = 0; i < m->nv; i++)
         if (m->vclass[i] == VTX_CAP) {
-            double f = (vdot(nrm + 3 * i, F + 3 * i) - p * vdot(nrm + 3 * i, gV + 3 * i)) / A[i];
+            double f = (vdot(nrm + 3 * i, F + 3 * i) + p * vdot(nrm + 3 * i, gV + 3 * i)) / A[i];
             sa += A[i] * f * f;
             area += A[i];
             fmx = fmax(fmx, fabs(f));
@@ -34,7 +35,7 @@ void equilibrium_residual(const mesh *m, const double *x, const double *F, const
     double sl = 0, len = 0, gmx = 0;
     for (int k = 0; nu && k < m->ncl; k++) {
         int i = m->cl[k];
-        double g = (vdot(nu + 3 * k, F + 3 * i) - p * vdot(nu + 3 * k, gV + 3 * i)) / l[k];
+        double g = (vdot(nu + 3 * k, F + 3 * i) + p * vdot(nu + 3 * k, gV + 3 * i)) / l[k];
         sl += l[k] * g * g;
         len += l[k];
         gmx = fmax(gmx, fabs(g));

@@ -57,6 +57,9 @@ rejects negative_thickness run --protocol clamped --thickness -1
 rejects strain_one run --protocol isotropic --strain 1
 rejects theta_low run --protocol clamped --theta-eq 5
 rejects tension_zero run --protocol tension --tension 0
+rejects unknown_dt_control run --protocol rigid --dt-control sideways
+rejects dt_tol_zero run --protocol rigid --dt-tol 0
+rejects dt_max_negative run --protocol rigid --dt-max -1
 # --model (issue 21): axisym only where the scene is axisymmetric and the
 # question an equilibrium it answers; the disc options
 rejects unknown_model run --protocol rigid --model 2d
